@@ -1,0 +1,2 @@
+//! Benchmark placeholder; filled by the issue that owns this subsystem.
+fn main() {}

@@ -1,0 +1,23 @@
+//! guideway — dynamics of maglev trains on flexible viaducts over straight, circular and
+//! transitional track, with ride comfort and curve alignment design.
+//!
+//! Layers (each uses only those below it):
+//! - physics core: [`track`], [`viaduct`], [`train`], [`sim`], [`analysis`], with
+//!   [`channel`] (the one way results leave the solver) and [`run_control`]
+//!   (cancellation and progress hooks). It knows nothing of the language or terminals.
+//! - [`model`]: what a user defines, as plain serde data with provenance.
+//! - [`lang`]: the command language (nom parser, units, diagnostics).
+//! - [`output`]: SVG plots, CSV, atomic file writes.
+//! - [`session`]: the state of a session and `execute(command) -> output`.
+
+pub mod analysis;
+pub mod channel;
+pub mod lang;
+pub mod model;
+pub mod output;
+pub mod run_control;
+pub mod session;
+pub mod sim;
+pub mod track;
+pub mod train;
+pub mod viaduct;

@@ -1,0 +1,1 @@
+//! sim subsystem (placeholder: filled by its issue).

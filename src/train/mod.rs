@@ -1,0 +1,1 @@
+//! train subsystem (placeholder: filled by its issue).

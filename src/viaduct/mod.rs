@@ -1,0 +1,1 @@
+//! viaduct subsystem (placeholder: filled by its issue).
