@@ -1,1 +1,3 @@
-//! placeholder
+//! Analyses of results: spectra (and, with their issues, ride comfort and alignment).
+
+pub mod spectrum;

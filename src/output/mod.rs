@@ -1,1 +1,8 @@
-//! placeholder
+//! Output plumbing: SVG figures, CSV tables, atomic writes.
+
+pub mod atomic;
+pub mod csv;
+pub mod plot;
+
+pub use atomic::write_atomic;
+pub use plot::{render_svg, Figure, Line, Mark, VLine};

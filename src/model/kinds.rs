@@ -1,0 +1,653 @@
+//! The key tables of every kind of object (the nouns of the language).
+//!
+//! Defaults are the SML values of ../shared/spec (sml_parameters.toml) where one exists;
+//! `preset sml` loads the same values with their table references as provenance.
+
+use super::schema::{
+    choice, int, num, reference, ClauseSpec, Def, KeySpec, KeyType, Kind, KindSpec,
+};
+use crate::lang::units::Dim;
+
+const INF: f64 = f64::INFINITY;
+const L: &[Dim] = &[Dim::LENGTH];
+const T: &[Dim] = &[Dim::TIME];
+const V: &[Dim] = &[Dim::VELOCITY];
+const M: &[Dim] = &[Dim::MASS];
+const J: &[Dim] = &[Dim::INERTIA];
+const K: &[Dim] = &[Dim::STIFFNESS];
+const C: &[Dim] = &[Dim::DAMPING];
+const F: &[Dim] = &[Dim::FREQUENCY];
+const ANG: &[Dim] = &[Dim::ANGLE];
+const ONE: &[Dim] = &[Dim::NONE];
+const ANY: &[Dim] = &[];
+const P: &[Dim] = &[Dim::PRESSURE];
+const RHO: &[Dim] = &[Dim::DENSITY];
+const OHM: &[Dim] = &[Dim::RESISTANCE];
+const AMP: &[Dim] = &[Dim::CURRENT];
+const KROT: &[Dim] = &[Dim([2, 1, -2, 0, -1])];
+const MPL: &[Dim] = &[Dim([-1, 1, 0, 0, 0])];
+const EI: &[Dim] = &[Dim([3, 1, -2, 0, 0])];
+const K0: &[Dim] = &[Dim([3, 1, -2, -2, 0])];
+const AREA: &[Dim] = &[Dim::AREA];
+const I4: &[Dim] = &[Dim([4, 0, 0, 0, 0])];
+const ACC: &[Dim] = &[Dim::ACCELERATION];
+/// Gains: voltage PD (V/m, V*s/m, V/(m*s)) or current PD (A/m, A*s/m).
+const GAIN_P: &[Dim] = &[Dim([1, 1, -3, -1, 0]), Dim([-1, 0, 0, 1, 0])];
+const GAIN_D: &[Dim] = &[Dim([1, 1, -2, -1, 0]), Dim([-1, 0, 1, 1, 0])];
+const GAIN_I: &[Dim] = &[Dim([1, 1, -4, -1, 0]), Dim([-1, 0, -1, 1, 0])];
+const WAVE: &[Dim] = &[Dim::WAVENUMBER];
+
+const fn m(name: &'static str, def: f64, help: &'static str) -> KeySpec {
+    num(name, M, "kg", Def::Num(def), 0.0, INF, help)
+}
+const fn j(name: &'static str, def: f64, help: &'static str) -> KeySpec {
+    num(name, J, "kg*m^2", Def::Num(def), 0.0, INF, help)
+}
+const fn k(name: &'static str, def: f64, help: &'static str) -> KeySpec {
+    num(name, K, "N/m", Def::Num(def), 0.0, INF, help)
+}
+const fn c(name: &'static str, def: f64, help: &'static str) -> KeySpec {
+    num(name, C, "N*s/m", Def::Num(def), 0.0, INF, help)
+}
+const fn len(name: &'static str, def: f64, help: &'static str) -> KeySpec {
+    num(name, L, "m", Def::Num(def), -INF, INF, help)
+}
+
+const VEHICLE_KEYS: &[KeySpec] = &[
+    choice(
+        "type",
+        &["sml"],
+        Def::Word("sml"),
+        "vehicle family: sml (Transrapid, Shanghai Maglev Line)",
+    ),
+    m("m_c", 39000.0, "car body mass"),
+    j("j_c_roll", 64600.0, "car body roll inertia"),
+    j("j_c_pitch", 1.75e6, "car body pitch inertia"),
+    j("j_c_yaw", 1.76e6, "car body yaw inertia"),
+    m("m_b", 1320.0, "bogie mass (per bogie of two C-frames)"),
+    j("j_b_roll", 580.0, "bogie roll inertia"),
+    j("j_b_pitch", 220.0, "bogie pitch inertia"),
+    j("j_b_yaw", 1100.0, "bogie yaw inertia"),
+    m("m_t", 80.0, "rocker mass"),
+    j("j_t_roll", 10.0, "rocker roll inertia"),
+    m("m_s", 603.0, "levitation magnet mass (12 poles)"),
+    j("j_s_pitch", 434.0, "levitation magnet pitch inertia"),
+    m("m_g", 387.0, "guidance magnet mass"),
+    j("j_g_yaw", 187.0, "guidance magnet yaw inertia"),
+    k("k_ctz", 2e6, "car body-rocker vertical spring"),
+    c("c_ctz", 5000.0, "car body-rocker vertical damper"),
+    k("k_cty", 2e6, "car body-rocker lateral spring"),
+    c("c_cty", 2000.0, "car body-rocker lateral damper"),
+    k("k_ttz", 2e5, "rocker-rocker vertical spring"),
+    k("k_az", 1.9e6, "air spring (rocker-bogie)"),
+    num(
+        "k_bb",
+        KROT,
+        "N*m/rad",
+        Def::Num(1e6),
+        0.0,
+        INF,
+        "bogie anti-roll spring between the two C-frames",
+    ),
+    k(
+        "k_bsz",
+        2e7,
+        "bogie-levitation magnet vertical spring (per connection)",
+    ),
+    c(
+        "c_bsz",
+        5000.0,
+        "bogie-levitation magnet vertical damper (per connection)",
+    ),
+    k(
+        "k_bgy",
+        2.8e7,
+        "bogie-guidance magnet lateral spring (per connection)",
+    ),
+    c(
+        "c_bgy",
+        500.0,
+        "bogie-guidance magnet lateral damper (per connection)",
+    ),
+    len(
+        "h_c",
+        1.52,
+        "car body: lateral half-distance of the rocker connections",
+    ),
+    len(
+        "v_c",
+        0.911,
+        "car body: lateral springs below the centre of mass",
+    ),
+    len("h_b", 1.4, "bogie: lateral arm"),
+    len("pole_pitch", 0.258, "levitation pole pitch"),
+    num(
+        "length",
+        L,
+        "m",
+        Def::Num(24.768),
+        1.0,
+        200.0,
+        "vehicle length (8 magnet lengths)",
+    ),
+];
+
+const CONTROLLER_KEYS: &[KeySpec] = &[
+    choice(
+        "type",
+        &["pd", "pd-current", "pid", "lqr"],
+        Def::Word("pd"),
+        "gap control law: voltage PD of the source, PD on current, voltage PID, LQR",
+    ),
+    num(
+        "kp",
+        GAIN_P,
+        "V/m",
+        Def::Num(4000.0),
+        -INF,
+        INF,
+        "proportional gain (V/m; A/m for pd-current)",
+    ),
+    num(
+        "kd",
+        GAIN_D,
+        "V*s/m",
+        Def::Num(2000.0),
+        -INF,
+        INF,
+        "derivative gain (V*s/m; A*s/m for pd-current)",
+    ),
+    num(
+        "ki",
+        GAIN_I,
+        "V/m/s",
+        Def::Num(0.0),
+        -INF,
+        INF,
+        "integral gain (pid)",
+    ),
+    num(
+        "r0",
+        OHM,
+        "ohm",
+        Def::Num(1.0),
+        0.0,
+        INF,
+        "coil resistance per pole circuit",
+    ),
+    num("h0", L, "mm", Def::Num(0.010), 1e-4, 0.1, "nominal air gap"),
+    num(
+        "i0",
+        AMP,
+        "A",
+        Def::Num(17.51),
+        0.0,
+        INF,
+        "nominal coil current",
+    ),
+    num(
+        "k0",
+        K0,
+        "N*m^2/A^2",
+        Def::Num(9.161e-4),
+        0.0,
+        INF,
+        "force coefficient mu0 Nm^2 Aw / 4",
+    ),
+    num(
+        "q_gap",
+        ANY,
+        "",
+        Def::Num(1e8),
+        0.0,
+        INF,
+        "LQR weight on the gap error",
+    ),
+    num(
+        "q_rate",
+        ANY,
+        "",
+        Def::Num(1e3),
+        0.0,
+        INF,
+        "LQR weight on the gap rate",
+    ),
+    num(
+        "r_weight",
+        ANY,
+        "",
+        Def::Num(1.0),
+        0.0,
+        INF,
+        "LQR weight on the control voltage",
+    ),
+    choice(
+        "mode",
+        &["per-pole", "per-magnet"],
+        Def::Word("per-pole"),
+        "one controller per pole, or per magnet on its mean gap",
+    ),
+    choice(
+        "force",
+        &["poles", "concentrated"],
+        Def::Word("poles"),
+        "every pole, or one concentrated force per magnet",
+    ),
+];
+
+const TRAIN_KEYS: &[KeySpec] = &[
+    reference("vehicle", Kind::Vehicle, "vehicle of every car"),
+    int("cars", 5, 1, 50, "number of vehicles"),
+    num(
+        "speed",
+        V,
+        "km/h",
+        Def::Num(430.0 / 3.6),
+        0.0,
+        250.0,
+        "running speed",
+    ),
+    reference(
+        "controller",
+        Kind::Controller,
+        "gap controller of every magnet",
+    ),
+    num(
+        "accel",
+        ACC,
+        "m/s^2",
+        Def::Num(0.0),
+        -1.5,
+        1.5,
+        "along-track acceleration (braking < 0)",
+    ),
+    num(
+        "start",
+        L,
+        "m",
+        Def::None,
+        -INF,
+        INF,
+        "arc position of the train's head at t = 0 (default: just before the first span)",
+    ),
+];
+
+const VIADUCT_KEYS: &[KeySpec] = &[
+    int("spans", 5, 1, 200, "number of spans"),
+    num("start", L, "m", Def::Num(0.0), 0.0, INF, "arc position of the first span's start on the route"),
+    num("span", L, "m", Def::Num(24.768), 1.0, 200.0, "span length (SML: 8 functional units of 3.096 m)"),
+    choice("girder", &["sml", "sml-light", "user"], Def::Word("sml"), "girder section: calibrated SML equivalent beam (12.6 t/m), the lighter 7 t/m reading, or user"),
+    num("mass", MPL, "t/m", Def::None, 0.0, INF, "user girder mass per length"),
+    num("ei", EI, "N*m^2", Def::None, 0.0, INF, "user girder vertical bending stiffness"),
+    num("e", P, "GPa", Def::Num(39e9), 0.0, INF, "concrete Young's modulus"),
+    num("g", P, "GPa", Def::Num(16.25e9), 0.0, INF, "concrete shear modulus"),
+    num("density", RHO, "kg/m^3", Def::Num(2551.0), 0.0, INF, "concrete density"),
+    num("area", AREA, "m^2", Def::None, 0.0, INF, "user section area"),
+    num("iy", I4, "m^4", Def::None, 0.0, INF, "user section second moment about the lateral axis (vertical bending)"),
+    num("iz", I4, "m^4", Def::None, 0.0, INF, "user section second moment about the vertical axis (lateral bending)"),
+    num("j", I4, "m^4", Def::None, 0.0, INF, "user section torsion constant"),
+    choice("rails", &["units", "none"], Def::Word("units"), "rails as 3.096 m functional units on brackets, or none"),
+    choice("bearings", &["elastic", "rigid"], Def::Word("elastic"), "elastic bearings (4 spring-dampers each) or rigid supports"),
+    num("piers", L, "m", Def::Num(10.0), 0.0, 100.0, "pier height (0 m: no piers)"),
+    choice("model", &["full", "simply-supported"], Def::Word("full"), "full viaduct, or the girder alone as a simply supported beam"),
+    num("zeta", ONE, "%", Def::Num(0.02), 0.0, 1.0, "Rayleigh damping ratio"),
+    num("f1", F, "Hz", Def::Num(6.0), 0.0, INF, "first Rayleigh frequency"),
+    num("f2", F, "Hz", Def::Num(500.0), 0.0, INF, "second Rayleigh frequency"),
+    choice("damping", &["rayleigh", "source"], Def::Word("rayleigh"), "Rayleigh from (zeta, f1, f2), or the source's printed alpha = 0.2368, beta = 8.8e-5"),
+    int("elements", 4, 1, 64, "girder elements per functional unit (mesh density)"),
+    num("cutoff", F, "Hz", Def::Num(1000.0), 1.0, INF, "modal cut-off frequency"),
+    choice("method", &["modal", "direct"], Def::Word("modal"), "time integration: modal superposition or direct implicit"),
+];
+
+const ROUTE_KEYS: &[KeySpec] = &[
+    num(
+        "gauge",
+        L,
+        "m",
+        Def::Num(2.24),
+        0.5,
+        5.0,
+        "rail spacing used for cant (SML hg)",
+    ),
+    choice(
+        "origin",
+        &["centreline", "inner-rail"],
+        Def::Word("centreline"),
+        "origin of the trajectory frames",
+    ),
+];
+
+const FORMS: &[&str] = &["clothoid", "fifth", "seventh", "cosine", "sinusoid"];
+
+const SECTION_STRAIGHT: &[KeySpec] =
+    &[num("length", L, "m", Def::None, 0.0, INF, "section length")];
+const SECTION_CIRCULAR: &[KeySpec] = &[
+    num("length", L, "m", Def::None, 0.0, INF, "arc length"),
+    num(
+        "radius",
+        L,
+        "m",
+        Def::None,
+        -INF,
+        INF,
+        "radius (negative: curving right)",
+    ),
+    num("cant", ANG, "deg", Def::Num(0.0), -1.5, 1.5, "cant angle"),
+    num(
+        "hd",
+        L,
+        "mm",
+        Def::None,
+        -INF,
+        INF,
+        "cant as height difference of the rails (instead of cant)",
+    ),
+];
+const SECTION_TRANSITION: &[KeySpec] = &[
+    choice(
+        "form",
+        FORMS,
+        Def::Word("sinusoid"),
+        "transition form f(xi)",
+    ),
+    num("length", L, "m", Def::None, 0.0, INF, "transition length"),
+    num(
+        "radius",
+        L,
+        "m",
+        Def::None,
+        -INF,
+        INF,
+        "radius at the end (omit or 0 for straight)",
+    ),
+    num(
+        "cant",
+        ANG,
+        "deg",
+        Def::Num(0.0),
+        -1.5,
+        1.5,
+        "cant at the end",
+    ),
+    num(
+        "hd",
+        L,
+        "mm",
+        Def::None,
+        -INF,
+        INF,
+        "cant at the end as height difference",
+    ),
+];
+const SECTION_CURVE: &[KeySpec] = &[
+    num(
+        "deflection",
+        ANG,
+        "rad",
+        Def::None,
+        -3.2,
+        3.2,
+        "deflection angle between the two straights",
+    ),
+    num(
+        "radius",
+        L,
+        "m",
+        Def::None,
+        0.0,
+        INF,
+        "radius of the circular arc",
+    ),
+    num(
+        "transition",
+        L,
+        "m",
+        Def::None,
+        0.0,
+        INF,
+        "length of each transition",
+    ),
+    num(
+        "cant",
+        ANG,
+        "deg",
+        Def::Num(0.0),
+        -1.5,
+        1.5,
+        "cant on the arc",
+    ),
+    choice("form", FORMS, Def::Word("sinusoid"), "transition form"),
+];
+
+const ROUTE_CLAUSES: &[ClauseSpec] = &[
+    ClauseSpec {
+        name: "straight",
+        positional: &["length"],
+        keys: SECTION_STRAIGHT,
+        noise: &[],
+        help: "straight track: straight LENGTH",
+    },
+    ClauseSpec {
+        name: "circular",
+        positional: &["length"],
+        keys: SECTION_CIRCULAR,
+        noise: &[],
+        help: "circular arc: circular LENGTH radius=R cant=D",
+    },
+    ClauseSpec {
+        name: "transition",
+        positional: &["form", "length"],
+        keys: SECTION_TRANSITION,
+        noise: &["to"],
+        help: "transition from the previous state: transition FORM LENGTH to radius=R cant=D",
+    },
+    ClauseSpec {
+        name: "curve",
+        positional: &[],
+        keys: SECTION_CURVE,
+        noise: &[],
+        help: "a whole curve between two straights: transition in, arc, transition out",
+    },
+];
+
+const IRREGULARITY_KEYS: &[KeySpec] = &[
+    choice("psd", &["sml", "low-speed", "power-law", "two-pole", "custom", "none"], Def::Word("sml"), "spectrum: SML high-speed set (Shi 2014, vertical signs corrected), medium/low-speed set (Zhang 2011), simple forms, or custom"),
+    int("seed", 1, 0, i64::MAX, "random phase seed"),
+    int("terms", 2000, 1, 1_000_000, "number of cosine terms"),
+    num("stator", L, "mm", Def::Num(0.001), 0.0, 0.01, "maximum stator installation offset (uniform 0..stator per pole pitch)"),
+    num("lmin", L, "m", Def::Num(0.258), 0.0, INF, "shortest wavelength"),
+    num("lmax", L, "m", Def::Num(150.0), 0.0, INF, "longest wavelength"),
+    num("scale", ONE, "", Def::Num(1.0), 0.0, INF, "amplitude scale factor"),
+    KeySpec { name: "vertical", ty: KeyType::NumberList { dims: ONE, len: Some(7) }, default: Def::None, unit: "", help: "custom seven-parameter set [A,B,C,D,E,F,G] for vertical profiles" },
+    KeySpec { name: "lateral", ty: KeyType::NumberList { dims: ONE, len: Some(7) }, default: Def::None, unit: "", help: "custom seven-parameter set for lateral profiles" },
+    num("a", ANY, "", Def::None, 0.0, INF, "power law S = a / Omega^n, or two-pole A_v"),
+    num("n", ONE, "", Def::Num(2.0), 0.0, 10.0, "power-law exponent"),
+    num("wc", WAVE, "rad/m", Def::Num(0.8246), 0.0, INF, "two-pole Omega_c"),
+    num("wr", WAVE, "rad/m", Def::Num(0.0206), 0.0, INF, "two-pole Omega_r"),
+];
+
+const SOLVER_KEYS: &[KeySpec] = &[
+    reference(
+        "train",
+        Kind::Train,
+        "train to run (default: the last defined)",
+    ),
+    reference(
+        "route",
+        Kind::Route,
+        "route to run on (default: the last defined)",
+    ),
+    reference(
+        "viaduct",
+        Kind::Viaduct,
+        "viaduct on the route (default: the last defined)",
+    ),
+    reference(
+        "irregularity",
+        Kind::Irregularity,
+        "guideway irregularities (default: the last defined)",
+    ),
+    num("dt", T, "s", Def::Num(1e-4), 1e-8, 1.0, "time step"),
+    choice(
+        "method",
+        &["newmark", "hht", "central"],
+        Def::Word("newmark"),
+        "implicit Newmark (average acceleration), HHT-alpha, or explicit central difference",
+    ),
+    num("alpha", ONE, "", Def::Num(-0.05), -0.333, 0.0, "HHT alpha"),
+    num(
+        "tol",
+        ONE,
+        "",
+        Def::Num(1e-8),
+        0.0,
+        1.0,
+        "relative tolerance of the gap iteration",
+    ),
+    int(
+        "max_iter",
+        20,
+        1,
+        1000,
+        "maximum coupling iterations per step",
+    ),
+    num(
+        "duration",
+        T,
+        "s",
+        Def::None,
+        0.0,
+        INF,
+        "simulated time (default: until the train has left the spans)",
+    ),
+    choice(
+        "coupling",
+        &["flexible", "rigid", "moving-force"],
+        Def::Word("flexible"),
+        "train-viaduct coupling",
+    ),
+    int("record", 1, 1, 1_000_000, "record every N-th step"),
+];
+
+const SIGNAL_KEYS: &[KeySpec] = &[
+    choice(
+        "shape",
+        &["sine", "chirp", "step", "noise"],
+        Def::Word("sine"),
+        "waveform",
+    ),
+    num(
+        "freq",
+        F,
+        "Hz",
+        Def::Num(1.0),
+        0.0,
+        INF,
+        "frequency (start frequency of a chirp)",
+    ),
+    num(
+        "freq_end",
+        F,
+        "Hz",
+        Def::None,
+        0.0,
+        INF,
+        "end frequency of a chirp",
+    ),
+    num(
+        "amplitude",
+        ANY,
+        "",
+        Def::Num(1.0),
+        -INF,
+        INF,
+        "amplitude (its unit becomes the channel's unit)",
+    ),
+    num(
+        "duration",
+        T,
+        "s",
+        Def::Num(1.0),
+        0.0,
+        1e6,
+        "length of the signal",
+    ),
+    num("dt", T, "s", Def::Num(1e-3), 1e-9, INF, "sampling interval"),
+    num("phase", ANG, "deg", Def::Num(0.0), -INF, INF, "phase"),
+    int("seed", 1, 0, i64::MAX, "noise seed"),
+];
+
+pub static KINDS: &[KindSpec] = &[
+    KindSpec {
+        kind: Kind::Vehicle,
+        help: "a vehicle (car): bodies, suspension and magnets",
+        example: "vehicle V2 type=sml m_c=42 t",
+        positional: &["type"],
+        keys: VEHICLE_KEYS,
+        clauses: &[],
+    },
+    KindSpec {
+        kind: Kind::Controller,
+        help: "an electromagnet gap controller",
+        example: "controller C pd kp=4000 V/m kd=2000 V*s/m r0=1 ohm",
+        positional: &["type"],
+        keys: CONTROLLER_KEYS,
+        clauses: &[],
+    },
+    KindSpec {
+        kind: Kind::Train,
+        help: "a train of identical vehicles at a speed",
+        example: "train T vehicle=sml cars=5 speed=430 km/h controller=pd",
+        positional: &[],
+        keys: TRAIN_KEYS,
+        clauses: &[],
+    },
+    KindSpec {
+        kind: Kind::Route,
+        help: "a route: straight, circular and transition sections (comma-separated)",
+        example: "route R straight 24.768 m, transition sinusoid 371.52 m to radius=3300 m cant=12 deg, circular 24.768 m radius=3300 m cant=12 deg",
+        positional: &[],
+        keys: ROUTE_KEYS,
+        clauses: ROUTE_CLAUSES,
+    },
+    KindSpec {
+        kind: Kind::Viaduct,
+        help: "a viaduct: spans of girders with rails, bearings and piers",
+        example: "viaduct V spans=5 span=24.768 m girder=sml rails=units bearings=elastic piers=10 m",
+        positional: &[],
+        keys: VIADUCT_KEYS,
+        clauses: &[],
+    },
+    KindSpec {
+        kind: Kind::Irregularity,
+        help: "random guideway irregularities from a PSD",
+        example: "irregularity I psd=sml seed=7 terms=2000 stator=1 mm",
+        positional: &[],
+        keys: IRREGULARITY_KEYS,
+        clauses: &[],
+    },
+    KindSpec {
+        kind: Kind::Solver,
+        help: "time integration settings (one per session)",
+        example: "solver dt=1e-4 s method=newmark",
+        positional: &[],
+        keys: SOLVER_KEYS,
+        clauses: &[],
+    },
+    KindSpec {
+        kind: Kind::Signal,
+        help: "a synthetic channel made by the session (for plots, spectra and tests)",
+        example: "signal S sine freq=5 Hz amplitude=2 mm duration=2 s dt=1 ms",
+        positional: &["shape"],
+        keys: SIGNAL_KEYS,
+        clauses: &[],
+    },
+];
+
+/// The key table of a kind.
+pub fn spec(kind: Kind) -> &'static KindSpec {
+    KINDS
+        .iter()
+        .find(|s| s.kind == kind)
+        .expect("every kind has a spec")
+}

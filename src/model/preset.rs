@@ -1,0 +1,243 @@
+//! Built-in models. `sml` is the Shanghai Maglev Line: the parameters of
+//! ../shared/spec/sml_parameters.toml (copied beside this file and compiled in), each
+//! value carrying the table entry it came from as its provenance.
+
+use super::object::{Model, Object, SOLVER};
+use super::param::{Param, ParamValue};
+use super::schema::Kind;
+use crate::lang::units::Unit;
+
+/// The SML parameter file, compiled into the binary.
+pub const SML_TOML: &str = include_str!("sml_parameters.toml");
+
+/// Names of the built-in presets.
+pub const PRESETS: &[(&str, &str)] = &[(
+    "sml",
+    "Shanghai Maglev Line: 5-car train at 430 km/h over 5 straight spans with irregularities",
+)];
+
+/// Why a preset could not be loaded.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PresetError {
+    #[error("unknown preset '{0}'")]
+    Unknown(String),
+    #[error("preset data is damaged: {0}")]
+    Data(String),
+}
+
+/// An SML table value converted to SI.
+fn table_value(t: &toml::Table, path: &str) -> Result<f64, PresetError> {
+    let (sec, key) = path
+        .split_once('.')
+        .ok_or_else(|| PresetError::Data(path.into()))?;
+    let entry = t
+        .get(sec)
+        .and_then(|s| s.get(key))
+        .ok_or_else(|| PresetError::Data(format!("missing {path}")))?;
+    let value = entry
+        .get("value")
+        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+        .ok_or_else(|| PresetError::Data(format!("{path} has no numeric value")))?;
+    let unit = entry.get("unit").and_then(|u| u.as_str()).unwrap_or("-");
+    if unit == "-" {
+        return Ok(value);
+    }
+    let u = Unit::parse(&unit.replace(' ', "*").replace("Ohm", "ohm"))
+        .map_err(|e| PresetError::Data(format!("{path}: unit '{unit}': {}", e.message)))?;
+    Ok(value * u.factor)
+}
+
+struct Builder<'a> {
+    table: &'a toml::Table,
+    preset: &'static str,
+}
+
+impl Builder<'_> {
+    fn object(&self, kind: Kind, name: &str) -> Object {
+        let mut o = Object::new(kind, name);
+        o.origin = Some(self.preset.to_string());
+        o
+    }
+    fn from_table(&self, o: &mut Object, key: &str, path: &str) -> Result<(), PresetError> {
+        let v = table_value(self.table, path)?;
+        o.params.insert(
+            key.into(),
+            Param::preset(ParamValue::Number(v), self.preset, path),
+        );
+        Ok(())
+    }
+    fn set(&self, o: &mut Object, key: &str, value: ParamValue, why: &str) {
+        o.params
+            .insert(key.into(), Param::preset(value, self.preset, why));
+    }
+}
+
+const SML_VEHICLE: &[(&str, &str)] = &[
+    ("m_c", "B1.m_c"),
+    ("j_c_roll", "B1.J_c_roll"),
+    ("j_c_pitch", "B1.J_c_pitch"),
+    ("j_c_yaw", "B1.J_c_yaw"),
+    ("m_b", "B1.m_b"),
+    ("j_b_roll", "B1.J_b_roll"),
+    ("j_b_pitch", "B1.J_b_pitch"),
+    ("j_b_yaw", "B1.J_b_yaw"),
+    ("m_t", "B1.m_t"),
+    ("j_t_roll", "B1.J_t_roll"),
+    ("m_s", "B1.m_s"),
+    ("j_s_pitch", "B1.J_s_pitch"),
+    ("m_g", "B1.m_g"),
+    ("j_g_yaw", "B1.J_g_yaw"),
+    ("k_ctz", "B1.k_ctz"),
+    ("c_ctz", "B1.c_ctz"),
+    ("k_cty", "B1.k_cty"),
+    ("c_cty", "B1.c_cty"),
+    ("k_ttz", "B1.k_ttz"),
+    ("k_az", "B1.k_az"),
+    ("k_bb", "B1.k_bb"),
+    ("k_bsz", "B1.k_bsz"),
+    ("c_bsz", "B1.c_bsz"),
+    ("k_bgy", "B1.k_bgy"),
+    ("c_bgy", "B1.c_bgy"),
+    ("h_c", "B2.h_c"),
+    ("v_c", "B2.v_c"),
+    ("h_b", "B2.h_b1"),
+    ("pole_pitch", "derived.pole_pitch"),
+    ("length", "derived.vehicle_length"),
+];
+
+const SML_CONTROLLER: &[(&str, &str)] = &[
+    ("r0", "B4.R0"),
+    ("kp", "B4.Kp"),
+    ("kd", "B4.Kd"),
+    ("h0", "B4.h0"),
+    ("i0", "B4.i0"),
+    ("k0", "B4.K0"),
+];
+
+const SML_VIADUCT: &[(&str, &str)] = &[
+    ("e", "B3.E_girder"),
+    ("g", "B3.G_girder"),
+    ("density", "B3.rho_girder"),
+];
+
+/// Approach and exit lengths of the straight SML route: longer than the 5-car train
+/// (123.84 m) so the run starts and ends on rigid track.
+const SML_APPROACH: f64 = 130.0;
+
+fn load_sml(model: &mut Model) -> Result<(), PresetError> {
+    let table: toml::Table =
+        toml::from_str(SML_TOML).map_err(|e| PresetError::Data(e.to_string()))?;
+    let b = Builder {
+        table: &table,
+        preset: "sml",
+    };
+    let mut vehicle = b.object(Kind::Vehicle, "sml");
+    b.set(&mut vehicle, "type", ParamValue::Word("sml".into()), "");
+    for (k, p) in SML_VEHICLE {
+        b.from_table(&mut vehicle, k, p)?;
+    }
+    let mut ctrl = b.object(Kind::Controller, "pd");
+    b.set(
+        &mut ctrl,
+        "type",
+        ParamValue::Word("pd".into()),
+        "B4 recommended reading",
+    );
+    for (k, p) in SML_CONTROLLER {
+        b.from_table(&mut ctrl, k, p)?;
+    }
+    let span = table_value(&table, "derived.vehicle_length")?;
+    let mut route = b.object(Kind::Route, "sml_straight");
+    let total = 2.0 * SML_APPROACH + 5.0 * span;
+    route.sections.push(super::object::Section {
+        clause: "straight".into(),
+        params: [(
+            "length".to_string(),
+            Param::preset(
+                ParamValue::Number(total),
+                "sml",
+                "approach + 5 spans + exit",
+            ),
+        )]
+        .into_iter()
+        .collect(),
+    });
+    let mut viaduct = b.object(Kind::Viaduct, "V");
+    let mut solver = b.object(Kind::Solver, SOLVER);
+    for (k, p) in SML_VIADUCT {
+        b.from_table(&mut viaduct, k, p)?;
+    }
+    b.set(&mut viaduct, "spans", ParamValue::Int(5), "case study 1");
+    b.set(
+        &mut viaduct,
+        "span",
+        ParamValue::Number(span),
+        "8 functional units of 3.096 m",
+    );
+    let mut irr = b.object(Kind::Irregularity, "I");
+    b.set(
+        &mut irr,
+        "psd",
+        ParamValue::Word("sml".into()),
+        "Shi 2014, vertical signs corrected",
+    );
+    let mut train = b.object(Kind::Train, "T");
+    b.set(&mut train, "vehicle", ParamValue::Word("sml".into()), "");
+    b.set(&mut train, "cars", ParamValue::Int(5), "case study 1");
+    b.set(
+        &mut train,
+        "speed",
+        ParamValue::Number(430.0 / 3.6),
+        "case study 1",
+    );
+    b.set(&mut train, "controller", ParamValue::Word("pd".into()), "");
+    b.set(
+        &mut solver,
+        "route",
+        ParamValue::Word("sml_straight".into()),
+        "",
+    );
+    b.set(
+        &mut viaduct,
+        "start",
+        ParamValue::Number(SML_APPROACH),
+        "after the rigid approach",
+    );
+    for o in [vehicle, ctrl, route, viaduct, irr, train, solver] {
+        model.objects.insert(o.name.clone(), o);
+    }
+    Ok(())
+}
+
+/// Load a preset into the model, replacing objects of the same names.
+pub fn load(model: &mut Model, name: &str) -> Result<(), PresetError> {
+    match name {
+        "sml" => load_sml(model)?,
+        other => return Err(PresetError::Unknown(other.to_string())),
+    }
+    if !model.presets.iter().any(|p| p == name) {
+        model.presets.push(name.to_string());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sml_values_arrive_in_si_with_their_source() {
+        let mut m = Model::default();
+        load(&mut m, "sml").unwrap();
+        let v = m.get("V").unwrap();
+        assert!(
+            (v.f64("e").unwrap() - 39e9).abs() < 1.0,
+            "N/mm^2 converted to Pa"
+        );
+        let c = m.get("pd").unwrap();
+        assert!((c.f64("h0").unwrap() - 0.010).abs() < 1e-15);
+        assert_eq!(c.provenance("kp").to_string(), "preset sml: B4.Kp");
+        let veh = m.get("sml").unwrap();
+        assert!((veh.f64("j_c_pitch").unwrap() - 1.75e6).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,291 @@
+//! SVG figures (plotters, SVG backend: real `<text>` for titles, labels and ticks, no
+//! system fonts). Every figure has a title, axis labels with units and a legend.
+
+use plotters::prelude::*;
+
+/// One curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Line {
+    pub label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+/// A labelled vertical line (a driving frequency, a span boundary).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VLine {
+    pub x: f64,
+    pub label: String,
+}
+
+/// A labelled point (a maximum).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mark {
+    pub x: f64,
+    pub y: f64,
+    pub label: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Figure {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub lines: Vec<Line>,
+    pub vlines: Vec<VLine>,
+    pub marks: Vec<Mark>,
+    pub log_x: bool,
+    pub log_y: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlotError {
+    #[error("nothing to plot: no data points")]
+    Empty,
+    #[error("cannot use a log axis: '{0}' has no positive values")]
+    LogAxis(String),
+    #[error("plot: {0}")]
+    Backend(String),
+}
+
+const WIDTH: u32 = 960;
+const HEIGHT: u32 = 540;
+/// Curves longer than this are reduced to a min/max envelope per pixel column pair,
+/// which keeps every peak visible and the SVG small.
+const MAX_POINTS: usize = 4000;
+
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+/// Reduce a long curve to min/max pairs per bucket, keeping peaks.
+fn decimate(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    let n = x.len().min(y.len());
+    if n <= MAX_POINTS {
+        return (0..n).map(|i| (x[i], y[i])).collect();
+    }
+    let buckets = MAX_POINTS / 2;
+    let mut out = Vec::with_capacity(MAX_POINTS);
+    for b in 0..buckets {
+        let (lo, hi) = (
+            b * n / buckets,
+            ((b + 1) * n / buckets).max(b * n / buckets + 1),
+        );
+        let (mut imin, mut imax) = (lo, lo);
+        for i in lo..hi {
+            if y[i] < y[imin] {
+                imin = i;
+            }
+            if y[i] > y[imax] {
+                imax = i;
+            }
+        }
+        let (a, c) = if imin < imax {
+            (imin, imax)
+        } else {
+            (imax, imin)
+        };
+        out.push((x[a], y[a]));
+        if c != a {
+            out.push((x[c], y[c]));
+        }
+    }
+    out
+}
+
+fn finite_range(vals: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in vals.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if lo > hi {
+        return None;
+    }
+    if hi == lo {
+        let pad = if lo == 0.0 { 1.0 } else { lo.abs() * 0.1 };
+        return Some(if log {
+            (lo / 2.0, hi * 2.0)
+        } else {
+            (lo - pad, hi + pad)
+        });
+    }
+    if log {
+        Some((lo, hi))
+    } else {
+        let pad = 0.05 * (hi - lo);
+        Some((lo - pad, hi + pad))
+    }
+}
+
+/// Render a figure as an SVG document.
+pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
+    let pts: Vec<Vec<(f64, f64)>> = fig.lines.iter().map(|l| decimate(&l.x, &l.y)).collect();
+    if pts.iter().all(|p| p.is_empty()) {
+        return Err(PlotError::Empty);
+    }
+    let xr = finite_range(pts.iter().flatten().map(|p| p.0), fig.log_x)
+        .ok_or_else(|| PlotError::LogAxis(fig.x_label.clone()))?;
+    let yr = finite_range(
+        pts.iter()
+            .flatten()
+            .map(|p| p.1)
+            .chain(fig.marks.iter().map(|m| m.y)),
+        fig.log_y,
+    )
+    .ok_or_else(|| PlotError::LogAxis(fig.y_label.clone()))?;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE).map_err(be)?;
+        match (fig.log_x, fig.log_y) {
+            (false, false) => draw(&root, fig, &pts, xr.0..xr.1, yr.0..yr.1, yr)?,
+            (true, false) => draw(&root, fig, &pts, (xr.0..xr.1).log_scale(), yr.0..yr.1, yr)?,
+            (false, true) => draw(&root, fig, &pts, xr.0..xr.1, (yr.0..yr.1).log_scale(), yr)?,
+            (true, true) => draw(
+                &root,
+                fig,
+                &pts,
+                (xr.0..xr.1).log_scale(),
+                (yr.0..yr.1).log_scale(),
+                yr,
+            )?,
+        }
+        root.present().map_err(be)?;
+    }
+    Ok(svg)
+}
+
+fn be(e: impl std::fmt::Display) -> PlotError {
+    PlotError::Backend(e.to_string())
+}
+
+fn draw<X, Y>(
+    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    fig: &Figure,
+    pts: &[Vec<(f64, f64)>],
+    xs: X,
+    ys: Y,
+    yr: (f64, f64),
+) -> Result<(), PlotError>
+where
+    X: plotters::coord::ranged1d::AsRangedCoord<Value = f64>,
+    Y: plotters::coord::ranged1d::AsRangedCoord<Value = f64>,
+    X::CoordDescType: plotters::coord::ranged1d::ValueFormatter<f64>,
+    Y::CoordDescType: plotters::coord::ranged1d::ValueFormatter<f64>,
+{
+    let mut chart = ChartBuilder::on(root)
+        .caption(&fig.title, ("sans-serif", 22))
+        .margin(14)
+        .x_label_area_size(48)
+        .y_label_area_size(80)
+        .build_cartesian_2d(xs, ys)
+        .map_err(be)?;
+    chart
+        .configure_mesh()
+        .x_desc(&fig.x_label)
+        .y_desc(&fig.y_label)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(be)?;
+    for (i, (line, p)) in fig.lines.iter().zip(pts).enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        chart
+            .draw_series(LineSeries::new(p.iter().copied(), color.stroke_width(1)))
+            .map_err(be)?
+            .label(line.label.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+    }
+    for v in &fig.vlines {
+        let grey = RGBColor(120, 120, 120);
+        chart
+            .draw_series(LineSeries::new(
+                [(v.x, yr.0), (v.x, yr.1)],
+                grey.stroke_width(1),
+            ))
+            .map_err(be)?;
+        chart
+            .draw_series([Text::new(
+                v.label.clone(),
+                (v.x, yr.1),
+                ("sans-serif", 12).into_font().color(&grey),
+            )])
+            .map_err(be)?;
+    }
+    for m in &fig.marks {
+        chart
+            .draw_series([Circle::new((m.x, m.y), 4, RED.filled())])
+            .map_err(be)?;
+        chart
+            .draw_series([Text::new(
+                m.label.clone(),
+                (m.x, m.y),
+                ("sans-serif", 13).into_font().color(&RED),
+            )])
+            .map_err(be)?;
+    }
+    if fig.lines.iter().any(|l| !l.label.is_empty()) {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()
+            .map_err(be)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn svg_has_title_labels_and_legend() {
+        let x: Vec<f64> = (0..100).map(|i| i as f64 * 0.01).collect();
+        let y: Vec<f64> = x.iter().map(|t| (6.0 * t).sin()).collect();
+        let fig = Figure {
+            title: "A sine".into(),
+            x_label: "time t [s]".into(),
+            y_label: "S [m]".into(),
+            lines: vec![Line {
+                label: "S".into(),
+                x,
+                y,
+            }],
+            marks: vec![Mark {
+                x: 0.26,
+                y: 1.0,
+                label: "max".into(),
+            }],
+            ..Default::default()
+        };
+        let svg = render_svg(&fig).unwrap();
+        let texts: Vec<&str> = svg.lines().map(str::trim).collect();
+        for t in ["A sine", "time t [s]", "S [m]", "S", "max"] {
+            assert!(texts.contains(&t), "missing text '{t}'");
+        }
+    }
+
+    #[test]
+    fn decimation_keeps_the_peaks() {
+        let x: Vec<f64> = (0..100_000).map(|i| i as f64).collect();
+        let mut y = vec![0.0; 100_000];
+        y[54_321] = 7.0;
+        y[12_345] = -3.0;
+        let d = decimate(&x, &y);
+        assert!(d.len() <= MAX_POINTS);
+        assert!(d.iter().any(|p| p.1 == 7.0) && d.iter().any(|p| p.1 == -3.0));
+    }
+}
