@@ -1,1 +1,10 @@
-fn main() {}
+//! The `guideway` binary: command-line parsing and exit codes; the work is done by
+//! the library's session, driven by the REPL or by batch replay.
+
+mod cli;
+mod progress_bar;
+mod repl;
+
+fn main() {
+    std::process::exit(cli::main());
+}

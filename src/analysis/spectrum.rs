@@ -20,7 +20,8 @@ pub enum SpectrumError {
 }
 
 /// Welch PSD with segments of `segment` samples (a power of two is fastest); `None`
-/// picks the largest power of two giving at least 8 averaged segments (≥ 256).
+/// picks the largest power of two not above half the record (≥ 3 averaged segments
+/// with the overlap): resolution matters more than smoothness for finding lines.
 pub fn welch(values: &[f64], dt: f64, segment: Option<usize>) -> Result<Spectrum, SpectrumError> {
     let n = values.len();
     if n < 16 {
@@ -31,8 +32,8 @@ pub fn welch(values: &[f64], dt: f64, segment: Option<usize>) -> Result<Spectrum
     }
     let seg = segment
         .unwrap_or_else(|| {
-            let mut s = 256usize;
-            while s * 2 * 4 <= n {
+            let mut s = 16usize;
+            while s * 2 * 2 <= n {
                 s *= 2;
             }
             s
@@ -84,9 +85,14 @@ pub fn welch(values: &[f64], dt: f64, segment: Option<usize>) -> Result<Spectrum
     })
 }
 
-/// The `count` highest local maxima, highest first, as (frequency, PSD).
-pub fn peaks(s: &Spectrum, count: usize) -> Vec<(f64, f64)> {
+/// Peaks more than this far below the highest one are numerical noise, not lines.
+const PEAK_FLOOR: f64 = 1e-10;
+
+/// The `count` highest local maxima up to `fmax`, highest first, as (frequency, PSD).
+pub fn peaks(s: &Spectrum, count: usize, fmax: f64) -> Vec<(f64, f64)> {
+    let top = s.psd.iter().skip(1).cloned().fold(0.0, f64::max);
     let mut p: Vec<(f64, f64)> = (1..s.psd.len().saturating_sub(1))
+        .filter(|&k| s.freq[k] <= fmax && s.psd[k] > PEAK_FLOOR * top)
         .filter(|&k| s.psd[k] > s.psd[k - 1] && s.psd[k] >= s.psd[k + 1])
         .map(|k| (s.freq[k], s.psd[k]))
         .collect();
@@ -107,7 +113,7 @@ mod tests {
             .map(|i| amp * (2.0 * std::f64::consts::PI * f0 * i as f64 * dt).sin())
             .collect();
         let s = welch(&x, dt, None).unwrap();
-        let top = peaks(&s, 1)[0];
+        let top = peaks(&s, 1, f64::INFINITY)[0];
         let df = s.freq[1];
         assert!(
             (top.0 - f0).abs() <= df,

@@ -425,6 +425,7 @@ const ROUTE_CLAUSES: &[ClauseSpec] = &[
         positional: &["length"],
         keys: SECTION_STRAIGHT,
         noise: &[],
+        required: &["length"],
         help: "straight track: straight LENGTH",
     },
     ClauseSpec {
@@ -432,6 +433,7 @@ const ROUTE_CLAUSES: &[ClauseSpec] = &[
         positional: &["length"],
         keys: SECTION_CIRCULAR,
         noise: &[],
+        required: &["length", "radius"],
         help: "circular arc: circular LENGTH radius=R cant=D",
     },
     ClauseSpec {
@@ -439,6 +441,7 @@ const ROUTE_CLAUSES: &[ClauseSpec] = &[
         positional: &["form", "length"],
         keys: SECTION_TRANSITION,
         noise: &["to"],
+        required: &["length"],
         help: "transition from the previous state: transition FORM LENGTH to radius=R cant=D",
     },
     ClauseSpec {
@@ -446,6 +449,7 @@ const ROUTE_CLAUSES: &[ClauseSpec] = &[
         positional: &[],
         keys: SECTION_CURVE,
         noise: &[],
+        required: &["deflection", "radius", "transition"],
         help: "a whole curve between two straights: transition in, arc, transition out",
     },
 ];

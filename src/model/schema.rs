@@ -111,6 +111,8 @@ pub struct ClauseSpec {
     pub keys: &'static [KeySpec],
     /// Words accepted and ignored for readability (`to`).
     pub noise: &'static [&'static str],
+    /// Keys that must be given.
+    pub required: &'static [&'static str],
     pub help: &'static str,
 }
 

@@ -2,6 +2,7 @@
 
 pub mod atomic;
 pub mod csv;
+pub mod format;
 pub mod plot;
 
 pub use atomic::write_atomic;

@@ -195,6 +195,8 @@ where
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 16))
         .light_line_style(RGBColor(235, 235, 235))
+        .x_label_formatter(&|v| super::format::num(*v))
+        .y_label_formatter(&|v| super::format::num(*v))
         .draw()
         .map_err(be)?;
     for (i, (line, p)) in fig.lines.iter().zip(pts).enumerate() {
@@ -207,8 +209,15 @@ where
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });
     }
-    for v in &fig.vlines {
+    for (i, v) in fig.vlines.iter().enumerate() {
         let grey = RGBColor(120, 120, 120);
+        // Stagger the labels down from the top so neighbouring lines stay readable.
+        let frac = 1.0 - 0.06 * (i % 4) as f64;
+        let y_label = if fig.log_y {
+            yr.0 * (yr.1 / yr.0).powf(frac)
+        } else {
+            yr.0 + (yr.1 - yr.0) * frac
+        };
         chart
             .draw_series(LineSeries::new(
                 [(v.x, yr.0), (v.x, yr.1)],
@@ -217,8 +226,8 @@ where
             .map_err(be)?;
         chart
             .draw_series([Text::new(
-                v.label.clone(),
-                (v.x, yr.1),
+                format!(" {}", v.label),
+                (v.x, y_label),
                 ("sans-serif", 12).into_font().color(&grey),
             )])
             .map_err(be)?;
@@ -238,6 +247,7 @@ where
     if fig.lines.iter().any(|l| !l.label.is_empty()) {
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 14))

@@ -1,1 +1,155 @@
-//! placeholder
+//! The session: the model a user is building, the results of runs, and one entry
+//! point, `execute`, shared by the REPL and batch replay. Every command is a
+//! transaction: if it fails, the session is left exactly as it was.
+
+pub mod commands;
+pub mod define;
+pub use crate::output::format;
+pub mod help;
+pub mod save;
+pub mod value;
+
+use crate::channel::ChannelSet;
+use crate::lang::{logical_lines, parse_command, CommandError, Diagnostic};
+use crate::model::Model;
+use crate::run_control::{CancelToken, NoProgress, Progress};
+
+/// What a session holds; cheap to clone (channel data are shared).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct State {
+    pub model: Model,
+    pub channels: ChannelSet,
+}
+
+/// One line of command output.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OutLine {
+    /// A query result, `name = value unit`: always shown.
+    Result(String),
+    /// Chatter ("defined train T"): hidden with `--quiet`.
+    Info(String),
+    /// Something the user should know about: always shown (on stderr).
+    Warning(String),
+}
+
+/// The failure of one command.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Fail {
+    /// Located in the current line.
+    Cmd(CommandError),
+    /// Already located elsewhere (a sourced file).
+    Located(Box<Diagnostic>),
+}
+
+impl From<CommandError> for Fail {
+    fn from(e: CommandError) -> Self {
+        Fail::Cmd(e)
+    }
+}
+
+/// Everything a command handler may touch.
+pub struct Session {
+    pub state: State,
+    pub cancel: CancelToken,
+    /// `guideway check`: validate everything, write nothing, run nothing.
+    pub dry_run: bool,
+    pub progress: Box<dyn Progress>,
+    /// Nesting depth of `source`, to stop runaway recursion.
+    depth: usize,
+    /// The file being executed, for messages.
+    file: String,
+}
+
+impl Default for Session {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// `source` may nest this deep before it is taken for a loop.
+const MAX_DEPTH: usize = 16;
+
+impl Session {
+    pub fn new() -> Self {
+        Session {
+            state: State::default(),
+            cancel: CancelToken::new(),
+            dry_run: false,
+            progress: Box::new(NoProgress),
+            depth: 0,
+            file: "<input>".into(),
+        }
+    }
+
+    /// Execute a script (or one REPL entry), stopping at the first error. Output of
+    /// each command goes to `sink` as soon as the command is done.
+    pub fn run_script(
+        &mut self,
+        text: &str,
+        file: &str,
+        sink: &mut dyn FnMut(&OutLine),
+    ) -> Result<(), Diagnostic> {
+        let saved_file = std::mem::replace(&mut self.file, file.to_string());
+        let result = self.run_lines(text, file, sink);
+        self.file = saved_file;
+        result
+    }
+
+    fn run_lines(
+        &mut self,
+        text: &str,
+        file: &str,
+        sink: &mut dyn FnMut(&OutLine),
+    ) -> Result<(), Diagnostic> {
+        for line in logical_lines(text) {
+            let mut out = Vec::new();
+            let result = self.execute(&line.text, &mut out);
+            out.iter().for_each(&mut *sink);
+            match result {
+                Ok(()) => {}
+                Err(Fail::Cmd(e)) => return Err(Diagnostic::locate(file, &line, &e)),
+                Err(Fail::Located(d)) => return Err(*d),
+            }
+        }
+        Ok(())
+    }
+
+    /// Execute one logical line as a transaction.
+    pub fn execute(&mut self, line: &str, out: &mut Vec<OutLine>) -> Result<(), Fail> {
+        let cmd = parse_command(line).map_err(CommandError::from)?;
+        let snapshot = self.state.clone();
+        self.cancel.reset();
+        let result = commands::dispatch(self, &cmd, line, out);
+        if result.is_err() {
+            self.state = snapshot;
+        }
+        result
+    }
+
+    /// `source FILE`: run another script inside this one (a nested transaction).
+    pub fn source(&mut self, path: &str, out: &mut Vec<OutLine>) -> Result<(), Fail> {
+        if self.depth >= MAX_DEPTH {
+            return Err(
+                CommandError::new(format!("source nested more than {MAX_DEPTH} deep"))
+                    .hint("a script probably sources itself")
+                    .into(),
+            );
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            CommandError::new(format!("cannot read '{path}': {e}"))
+                .hint("paths are relative to the working directory")
+        })?;
+        self.depth += 1;
+        let outer = std::mem::replace(&mut self.file, path.to_string());
+        let mut sink = |l: &OutLine| out.push(l.clone());
+        let result = self.run_lines(&text, path, &mut sink);
+        self.file = outer;
+        self.depth -= 1;
+        result.map_err(|d| Fail::Located(Box::new(d)))
+    }
+
+    /// The file being executed (for messages).
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+}

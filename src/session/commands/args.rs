@@ -1,0 +1,129 @@
+//! Argument helpers for commands that are not object definitions.
+
+use crate::lang::ast::{Command, Item, Number, Span, Spanned, Value};
+use crate::lang::units::{describe, Dim};
+use crate::lang::{suggest, CommandError};
+
+/// The items of a command split into positional values and key=value pairs, with the
+/// pairs checked against the keys the command accepts.
+pub struct Args<'a> {
+    pub values: Vec<&'a Spanned<Value>>,
+    pub pairs: Vec<(&'a Spanned<String>, &'a Spanned<Value>)>,
+    pub end: Span,
+}
+
+impl<'a> Args<'a> {
+    pub fn new(cmd: &'a Command, keys: &[&str]) -> Result<Self, CommandError> {
+        let mut values = Vec::new();
+        let mut pairs = Vec::new();
+        for it in &cmd.items {
+            match it {
+                Item::Value(v) => values.push(v),
+                Item::Pair { key, value } => {
+                    if !keys.contains(&key.node.as_str()) {
+                        let hint = if keys.is_empty() {
+                            format!("{} takes no key=value options", cmd.keyword.node)
+                        } else {
+                            suggest::hint(&key.node, "accepted", keys)
+                        };
+                        return Err(CommandError::at(
+                            key.span,
+                            format!("unknown option '{}' for {}", key.node, cmd.keyword.node),
+                        )
+                        .hint(hint));
+                    }
+                    pairs.push((key, value));
+                }
+                other => {
+                    return Err(CommandError::at(other.span(), "unexpected separator")
+                        .hint(format!("see help {}", cmd.keyword.node)))
+                }
+            }
+        }
+        Ok(Args {
+            values,
+            pairs,
+            end: Span::new(cmd.span.end, cmd.span.end + 1),
+        })
+    }
+
+    pub fn pair(&self, key: &str) -> Option<&'a Spanned<Value>> {
+        self.pairs
+            .iter()
+            .find(|(k, _)| k.node == key)
+            .map(|(_, v)| *v)
+    }
+
+    /// A numeric option in a given dimension.
+    pub fn number(&self, key: &str, dim: Dim) -> Result<Option<f64>, CommandError> {
+        match self.pair(key) {
+            None => Ok(None),
+            Some(v) => number_of(v, dim, key).map(Some),
+        }
+    }
+
+    pub fn int(&self, key: &str) -> Result<Option<usize>, CommandError> {
+        match self.pair(key) {
+            None => Ok(None),
+            Some(Spanned {
+                node: Value::Number(n),
+                ..
+            }) if n.integer && n.si >= 0.0 => Ok(Some(n.si as usize)),
+            Some(v) => Err(CommandError::at(
+                v.span,
+                format!("'{key}' expects a whole number"),
+            )),
+        }
+    }
+
+    pub fn text(&self, key: &str) -> Result<Option<String>, CommandError> {
+        match self.pair(key) {
+            None => Ok(None),
+            Some(Spanned {
+                node: Value::Str(s),
+                ..
+            }) => Ok(Some(s.clone())),
+            Some(v) => v.node.word().map(|w| Some(w.to_string())).ok_or_else(|| {
+                CommandError::at(v.span, format!("'{key}' expects a quoted string"))
+            }),
+        }
+    }
+}
+
+/// A value that must be a number of dimension `dim`.
+pub fn number_of(v: &Spanned<Value>, dim: Dim, what: &str) -> Result<f64, CommandError> {
+    match &v.node {
+        Value::Number(Number {
+            si, dim: d, bare, ..
+        }) if *d == dim || (*bare && (dim == Dim::NONE || *si == 0.0)) => Ok(*si),
+        Value::Number(n) if n.bare => Err(CommandError::at(
+            v.span,
+            format!("'{what}' expects {}", describe(dim)),
+        )
+        .hint(format!(
+            "add a unit, e.g. {} {}",
+            n.text,
+            crate::lang::units::preferred_unit(dim)
+        ))),
+        _ => Err(CommandError::at(
+            v.span,
+            format!(
+                "'{what}' expects {}, got {}",
+                describe(dim),
+                v.node.describe()
+            ),
+        )),
+    }
+}
+
+/// A value that must be a quoted path or a word.
+pub fn path_of(v: &Spanned<Value>) -> Result<String, CommandError> {
+    match &v.node {
+        Value::Str(s) if !s.is_empty() => Ok(s.clone()),
+        Value::Path(p) => Ok(p.text.clone()),
+        _ => {
+            Err(CommandError::at(v.span, "expected a file path")
+                .hint("quote paths: \"plots/x.svg\""))
+        }
+    }
+}

@@ -1,0 +1,368 @@
+//! Commands on the model: define, set, show, list, delete, reset, probe, preset, echo.
+
+use super::super::{define as def, format, Fail, OutLine, Session};
+use super::args::Args;
+use crate::lang::ast::{Command, Item, Value};
+use crate::lang::{suggest, CommandError};
+use crate::model::{preset as presets, spec, Kind, Model, Object, Probe, Provenance};
+
+fn info(out: &mut Vec<OutLine>, s: impl Into<String>) {
+    out.push(OutLine::Info(s.into()));
+}
+
+/// Replace or add an object, keeping its place if it existed.
+fn store(model: &mut Model, obj: Object) {
+    model.objects.insert(obj.name.clone(), obj);
+}
+
+pub fn define(
+    s: &mut Session,
+    kind: Kind,
+    cmd: &Command,
+    line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let obj = def::define(&s.state.model, kind, cmd, line)?;
+    let existed = s.state.model.get(&obj.name).is_some();
+    if kind == Kind::Signal {
+        let group = super::signal::generate(&obj)?;
+        s.state.channels.insert(group);
+    }
+    let msg = format!(
+        "{} {} {}",
+        if existed { "redefined" } else { "defined" },
+        kind,
+        obj.name
+    );
+    store(&mut s.state.model, obj);
+    info(out, msg);
+    Ok(())
+}
+
+pub fn set(s: &mut Session, cmd: &Command, line: &str, out: &mut Vec<OutLine>) -> Result<(), Fail> {
+    let obj = def::set(&s.state.model, cmd, line)?;
+    if obj.kind == Kind::Signal {
+        s.state.channels.insert(super::signal::generate(&obj)?);
+    }
+    info(out, format!("changed {} {}", obj.kind, obj.name));
+    store(&mut s.state.model, obj);
+    Ok(())
+}
+
+/// The lines `show` prints for one object.
+pub fn describe(obj: &Object) -> Vec<String> {
+    let sp = spec(obj.kind);
+    let origin = obj
+        .origin
+        .as_deref()
+        .map(|p| format!("  (from preset {p})"))
+        .unwrap_or_default();
+    let mut lines = vec![format!("{} {}{origin}", obj.kind, obj.name)];
+    let key_line = |k: &crate::model::KeySpec,
+                    params: &indexmap::IndexMap<String, crate::model::Param>,
+                    indent: &str|
+     -> Option<String> {
+        let (value, prov) = match params.get(k.name) {
+            Some(p) => (Some(p.value.clone()), p.provenance.clone()),
+            None => (crate::model::object::default_value(k), Provenance::Default),
+        };
+        let shown = value.map_or("(unset)".to_string(), |v| format::param(k, &v));
+        Some(format!("{indent}{:<12} = {:<22} {prov}", k.name, shown))
+    };
+    for k in sp.keys {
+        if let Some(l) = key_line(k, &obj.params, "  ") {
+            lines.push(l);
+        }
+    }
+    for (i, sec) in obj.sections.iter().enumerate() {
+        lines.push(format!("  [{}] {}", i + 1, sec.clause));
+        let cs = sp.clause(&sec.clause).expect("stored clauses exist");
+        for k in cs.keys {
+            if sec.params.contains_key(k.name)
+                || !matches!(k.default, crate::model::schema::Def::None)
+            {
+                if let Some(l) = key_line(k, &sec.params, "      ") {
+                    lines.push(l);
+                }
+            }
+        }
+    }
+    lines
+}
+
+pub fn show(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let args = Args::new(cmd, &[])?;
+    let model = &s.state.model;
+    if args.values.is_empty() {
+        if model.objects.is_empty() {
+            info(out, "nothing is defined yet: try 'preset sml' or 'help'");
+        }
+        for o in model.objects.values() {
+            out.extend(describe(o).into_iter().map(OutLine::Result));
+        }
+        return Ok(());
+    }
+    for v in &args.values {
+        let name = v
+            .node
+            .word()
+            .ok_or_else(|| CommandError::at(v.span, "expected an object name"))?;
+        let o = model
+            .get(name)
+            .ok_or_else(|| def::no_object(model, name, v.span))?;
+        out.extend(describe(o).into_iter().map(OutLine::Result));
+    }
+    Ok(())
+}
+
+pub fn list(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let args = Args::new(cmd, &[])?;
+    let what = match args.values.first() {
+        None => "objects",
+        Some(v) => v
+            .node
+            .word()
+            .filter(|w| ["objects", "channels", "presets"].contains(w))
+            .ok_or_else(|| {
+                CommandError::at(v.span, "list what?")
+                    .hint("list objects | list channels | list presets")
+            })?,
+    };
+    match what {
+        "channels" => {
+            for g in s.state.channels.groups() {
+                for series in g.series.values() {
+                    let unit = if series.unit.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" [{}]", series.unit)
+                    };
+                    out.push(OutLine::Result(format!(
+                        "{}{unit}  ({}, {} samples)",
+                        series.name,
+                        g.source,
+                        g.len()
+                    )));
+                }
+            }
+            if s.state.channels.groups().is_empty() {
+                info(out, "no channels yet: a run or a signal makes them");
+            }
+        }
+        "presets" => {
+            for (n, d) in presets::PRESETS {
+                out.push(OutLine::Result(format!("{n}  {d}")));
+            }
+        }
+        _ => {
+            for k in Kind::ALL {
+                let names: Vec<&str> = s.state.model.of_kind(k).map(|o| o.name.as_str()).collect();
+                if !names.is_empty() {
+                    out.push(OutLine::Result(format!(
+                        "{:<13}{}",
+                        k.keyword(),
+                        names.join(" ")
+                    )));
+                }
+            }
+            if !s.state.model.probes.is_empty() {
+                let p: Vec<&str> = s
+                    .state
+                    .model
+                    .probes
+                    .iter()
+                    .map(|p| p.channel.as_str())
+                    .collect();
+                out.push(OutLine::Result(format!("{:<13}{}", "probes", p.join(" "))));
+            }
+            if s.state.model.objects.is_empty() {
+                info(out, "nothing is defined yet: try 'preset sml' or 'help'");
+            }
+        }
+    }
+    Ok(())
+}
+
+pub fn delete(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let args = Args::new(cmd, &[])?;
+    if args.values.is_empty() {
+        return Err(CommandError::at(cmd.keyword.span, "delete what?")
+            .hint("delete NAME …")
+            .into());
+    }
+    for v in &args.values {
+        let name = v
+            .node
+            .word()
+            .ok_or_else(|| CommandError::at(v.span, "expected an object name"))?;
+        let model = &mut s.state.model;
+        let obj = model
+            .get(name)
+            .ok_or_else(|| def::no_object(model, name, v.span))?;
+        let kind = obj.kind;
+        let users: Vec<String> = model
+            .users_of(name)
+            .iter()
+            .map(|o| format!("{} {}", o.kind, o.name))
+            .collect();
+        if !users.is_empty() {
+            return Err(CommandError::at(
+                v.span,
+                format!("{kind} {name} is used by {}", users.join(", ")),
+            )
+            .hint("change or delete those first")
+            .into());
+        }
+        model.objects.shift_remove(name);
+        if kind == Kind::Signal {
+            s.state.channels.remove_source(&format!("signal {name}"));
+        }
+        info(out, format!("deleted {kind} {name}"));
+    }
+    Ok(())
+}
+
+pub fn reset(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    Args::new(cmd, &[])?;
+    if let Some(v) = cmd.items.first() {
+        return Err(CommandError::at(v.span(), "reset takes no arguments").into());
+    }
+    s.state = Default::default();
+    info(out, "session cleared");
+    Ok(())
+}
+
+pub fn preset(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let args = Args::new(cmd, &[])?;
+    let Some(v) = args.values.first() else {
+        for (n, d) in presets::PRESETS {
+            out.push(OutLine::Result(format!("{n}  {d}")));
+        }
+        return Ok(());
+    };
+    let name = v
+        .node
+        .word()
+        .ok_or_else(|| CommandError::at(v.span, "expected a preset name"))?;
+    let names: Vec<&str> = presets::PRESETS.iter().map(|p| p.0).collect();
+    presets::load(&mut s.state.model, name).map_err(|e| {
+        CommandError::at(v.span, e.to_string()).hint(suggest::hint(name, "presets", &names))
+    })?;
+    info(
+        out,
+        format!(
+            "loaded preset {name}: {}",
+            presets::PRESETS
+                .iter()
+                .find(|p| p.0 == name)
+                .map_or("", |p| p.1)
+        ),
+    );
+    Ok(())
+}
+
+pub fn probe(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let args = Args::new(cmd, &[])?;
+    let probes = &mut s.state.model.probes;
+    let first = args.values.first().and_then(|v| v.node.word());
+    match first {
+        None if args.values.is_empty() => {
+            if probes.is_empty() {
+                info(
+                    out,
+                    "no probes: 'probe CHANNEL …' adds some (help channels)",
+                );
+            }
+            for p in probes.iter() {
+                out.push(OutLine::Result(p.channel.clone()));
+            }
+        }
+        Some("clear") if args.values.len() == 1 => {
+            probes.clear();
+            info(out, "probes cleared");
+        }
+        Some("remove") => {
+            for v in &args.values[1..] {
+                let text = channel_text(v)?;
+                let before = probes.len();
+                probes.retain(|p| p.channel != text);
+                if probes.len() == before {
+                    return Err(CommandError::at(v.span, format!("'{text}' is not probed")).into());
+                }
+            }
+        }
+        _ => {
+            for v in &args.values {
+                let text = channel_text(v)?;
+                if !probes.iter().any(|p| p.channel == text) {
+                    probes.push(Probe {
+                        channel: text,
+                        provenance: Provenance::User,
+                    });
+                }
+            }
+            info(out, format!("{} probes", probes.len()));
+        }
+    }
+    Ok(())
+}
+
+fn channel_text(v: &crate::lang::Spanned<Value>) -> Result<String, CommandError> {
+    match &v.node {
+        Value::Path(p) => Ok(p.text.clone()),
+        _ => Err(
+            CommandError::at(v.span, "expected a channel, e.g. car[2].ay").hint("help channels"),
+        ),
+    }
+}
+
+pub fn echo(
+    _s: &mut Session,
+    cmd: &Command,
+    line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let parts: Vec<String> = cmd
+        .items
+        .iter()
+        .map(|i| match i {
+            Item::Value(v) => match &v.node {
+                Value::Str(s) => s.clone(),
+                _ => line[v.span.start..v.span.end].to_string(),
+            },
+            other => line[other.span().start..other.span().end].to_string(),
+        })
+        .collect();
+    out.push(OutLine::Result(parts.join(" ")));
+    Ok(())
+}

@@ -1,0 +1,206 @@
+//! `plot` and `spectrum`: SVG figures of channels.
+
+use super::super::{format, Fail, OutLine, Session};
+use super::args::{path_of, Args};
+use super::query::{channel, time_words, window};
+use crate::analysis::spectrum;
+use crate::lang::ast::Command;
+use crate::lang::units::Dim;
+use crate::lang::CommandError;
+use crate::model::Kind;
+use crate::output::{render_svg, write_atomic, Figure, Line, VLine};
+use std::path::Path;
+
+/// A file name made from a channel name: `girder[2].mid.az` → `girder_2_.mid.az`.
+pub fn file_stem(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+fn label(name: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} [{unit}]")
+    }
+}
+
+/// Write an SVG and report where.
+pub fn write_figure(fig: &Figure, path: &str, out: &mut Vec<OutLine>) -> Result<(), CommandError> {
+    let svg = render_svg(fig).map_err(|e| CommandError::new(e.to_string()))?;
+    write_atomic(Path::new(path), svg.as_bytes()).map_err(|e| CommandError::new(e.to_string()))?;
+    out.push(OutLine::Info(format!("wrote {path}")));
+    Ok(())
+}
+
+pub fn plot(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let args = Args::new(cmd, &["title"])?;
+    let tw = time_words(&args.values)?;
+    if tw.rest.is_empty() {
+        return Err(CommandError::at(args.end, "plot what?")
+            .hint("e.g. plot S to \"plots/s.svg\"")
+            .into());
+    }
+    let title = args.text("title")?;
+    let path = tw.to_path.map(path_of).transpose()?;
+    if s.dry_run {
+        return Ok(());
+    }
+    let mut lines = Vec::new();
+    let mut units = Vec::new();
+    let mut names = Vec::new();
+    for v in &tw.rest {
+        let c = channel(s, v)?;
+        let r = window(&c.group.time, tw.from, tw.to);
+        lines.push(Line {
+            label: c.series.name.clone(),
+            x: c.group.time[r.clone()].to_vec(),
+            y: c.series.values[r].to_vec(),
+        });
+        if !units.contains(&c.series.unit) {
+            units.push(c.series.unit.clone());
+        }
+        names.push(c.series.name.clone());
+    }
+    let y_label = if names.len() == 1 {
+        label(&names[0], &units[0])
+    } else {
+        format!("value [{}]", units.join(", "))
+    };
+    let fig = Figure {
+        title: title.unwrap_or_else(|| format!("{} vs time", names.join(", "))),
+        x_label: "time t [s]".into(),
+        y_label,
+        lines,
+        ..Default::default()
+    };
+    let path = path.unwrap_or_else(|| format!("plots/{}.svg", file_stem(&names[0])));
+    write_figure(&fig, &path, out)?;
+    Ok(())
+}
+
+/// Driving frequencies v/L of the active train: pole pitch, magnet, bogie, vehicle.
+pub fn driving_frequencies(s: &Session) -> Vec<(f64, String)> {
+    let model = &s.state.model;
+    let Some(train) = model.active(Kind::Train) else {
+        return Vec::new();
+    };
+    let Some(v) = train.f64("speed").filter(|v| *v > 0.0) else {
+        return Vec::new();
+    };
+    let vehicle = train.word("vehicle").and_then(|n| model.get(&n).cloned());
+    let pitch = vehicle
+        .as_ref()
+        .and_then(|o| o.f64("pole_pitch"))
+        .unwrap_or(0.258);
+    let length = vehicle
+        .as_ref()
+        .and_then(|o| o.f64("length"))
+        .unwrap_or(24.768);
+    let magnet = 12.0 * pitch;
+    [
+        (pitch, "pole"),
+        (magnet, "magnet"),
+        (2.0 * magnet, "bogie"),
+        (length, "vehicle"),
+    ]
+    .into_iter()
+    .map(|(l, what)| (v / l, format!("{what} v/{} m", format::num(l))))
+    .collect()
+}
+
+pub fn spectrum(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let args = Args::new(cmd, &["segment", "fmax", "top"])?;
+    let tw = time_words(&args.values)?;
+    let [v] = tw.rest.as_slice() else {
+        return Err(CommandError::at(args.end, "spectrum takes one channel")
+            .hint("e.g. spectrum S fmax=100 Hz")
+            .into());
+    };
+    let segment = args.int("segment")?;
+    let fmax = args.number("fmax", Dim::FREQUENCY)?;
+    let top = args.int("top")?.unwrap_or(5);
+    let path = tw.to_path.map(path_of).transpose()?;
+    if s.dry_run {
+        return Ok(());
+    }
+    let c = channel(s, v)?;
+    let r = window(&c.group.time, tw.from, tw.to);
+    let t = &c.group.time[r.clone()];
+    let y = &c.series.values[r];
+    let dt = if t.len() > 1 {
+        (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64
+    } else {
+        0.0
+    };
+    let sp =
+        spectrum::welch(y, dt, segment).map_err(|e| CommandError::at(v.span, e.to_string()))?;
+    let name = &c.series.name;
+    let u = &c.series.unit;
+    let psd_unit = match () {
+        _ if u.is_empty() => "1/Hz".to_string(),
+        _ if u.chars().all(|ch| ch.is_ascii_alphabetic()) => format!("{u}^2/Hz"),
+        _ => format!("({u})^2/Hz"),
+    };
+    out.push(OutLine::Result(format!(
+        "resolution {name} = {} Hz",
+        format::num(sp.freq[1])
+    )));
+    let fmax = fmax.unwrap_or(sp.freq[sp.freq.len() - 1]);
+    for (i, (f, p)) in spectrum::peaks(&sp, top, fmax).iter().enumerate() {
+        out.push(OutLine::Result(format!(
+            "peak[{}] {name} = {} Hz",
+            i + 1,
+            format::num(*f)
+        )));
+        out.push(OutLine::Result(format!(
+            "psd[{}] {name} = {} {psd_unit}",
+            i + 1,
+            format::num(*p)
+        )));
+    }
+    let keep: Vec<usize> = (1..sp.freq.len())
+        .filter(|&k| sp.freq[k] <= fmax && sp.psd[k] > 0.0)
+        .collect();
+    let vlines = driving_frequencies(s)
+        .into_iter()
+        .filter(|(f, _)| *f <= fmax && *f >= sp.freq[1])
+        .map(|(x, l)| VLine {
+            x,
+            label: format!("{l} = {} Hz", format::num(x)),
+        })
+        .collect();
+    let fig = Figure {
+        title: format!("PSD of {name} (Welch, {} samples per segment)", sp.segment),
+        x_label: "frequency f [Hz]".into(),
+        y_label: format!("PSD [{psd_unit}]"),
+        lines: vec![Line {
+            label: name.clone(),
+            x: keep.iter().map(|&k| sp.freq[k]).collect(),
+            y: keep.iter().map(|&k| sp.psd[k]).collect(),
+        }],
+        vlines,
+        log_y: true,
+        ..Default::default()
+    };
+    let path = path.unwrap_or_else(|| format!("plots/{}.psd.svg", file_stem(name)));
+    write_figure(&fig, &path, out)?;
+    Ok(())
+}
