@@ -12,6 +12,8 @@
 //!
 //! Units SI; angles in radians; PCT as fractions (use [`pct_formula::percent`] to show %).
 
+pub mod alignment_optimiser;
+pub mod design_tables;
 pub mod error;
 pub mod filter;
 pub mod moving_average;
@@ -19,8 +21,15 @@ pub mod pct_closed_form;
 pub mod pct_formula;
 pub mod pct_time_history;
 pub mod posture;
+mod search;
+pub mod setting_out;
 pub mod transition_form;
 
+pub use alignment_optimiser::{
+    evaluate_curve, kufver_at, minimum_length_at, optimise_kufver, optimise_minimum_length,
+    Constraint, CurveDesign, CurveDesignSpec,
+};
+pub use design_tables::DesignRow;
 pub use error::ComfortError;
 pub use moving_average::{Peak, Series};
 pub use pct_closed_form::{curve_comfort, CantInput, CurveComfort, CurveComfortSpec};
