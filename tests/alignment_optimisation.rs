@@ -238,10 +238,53 @@ fn long_transitions_on_a_small_deflection_leave_no_arc() {
     };
     let d = minimum_length_at(&spec, 600.0).unwrap();
     assert!((d.radius - 30000.0).abs() < 1e-6, "{}", d.radius);
-    assert!(d.binding.contains(&Constraint::NoArc), "{:?}", d.binding);
+    assert!(
+        d.binding.contains(&Constraint::MinArcLength),
+        "{:?}",
+        d.binding
+    );
     assert!((d.total_length - 1200.0).abs() < 1e-6);
     assert!(d.meets_pct_limit);
     // The unconstrained optimum of this small deflection keeps an arc.
     let opt = optimise_minimum_length(&spec).unwrap();
     assert!(opt.arc_length > 0.0 && opt.total_length < d.total_length);
+}
+
+#[test]
+fn kufver_with_a_minimum_arc_keeps_that_arc() {
+    // Without an arc limit Kufver's least PCT stretches the transitions until they meet;
+    // with a 100 m arc limit the optimum sits on that limit and still passes the point.
+    let e0 = setting_out_distance(3300.0, 371.52, DPSI, TransitionForm::Sinusoid);
+    let free = optimise_kufver(&worked(), e0).unwrap();
+    assert!(free.binding.contains(&Constraint::MinArcLength));
+    assert!(free.arc_length.abs() < 1e-6 * free.total_length);
+    let spec = CurveDesignSpec {
+        min_arc_length: 100.0,
+        ..worked()
+    };
+    let k = optimise_kufver(&spec, e0).unwrap();
+    assert!((k.arc_length - 100.0).abs() < 1e-3, "{}", k.arc_length);
+    assert!((k.setting_out_distance - e0).abs() < 1e-6);
+    assert!(k.pct.total >= free.pct.total);
+    // Minimum length with a 500 m arc limit (the free optimum has 418 m).
+    let m = optimise_minimum_length(&CurveDesignSpec {
+        min_arc_length: 500.0,
+        ..worked()
+    })
+    .unwrap();
+    assert!(m.arc_length >= 500.0 - 1e-6);
+    assert!(
+        m.binding.contains(&Constraint::MinArcLength),
+        "{:?}",
+        m.binding
+    );
+    // A point inside the plain circle with the required arc cannot be reached.
+    let big = CurveDesignSpec {
+        min_arc_length: 5000.0,
+        ..worked()
+    };
+    assert!(matches!(
+        optimise_kufver(&big, 5.0),
+        Err(ComfortError::Infeasible { .. })
+    ));
 }

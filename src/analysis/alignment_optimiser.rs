@@ -47,6 +47,8 @@ pub struct CurveDesignSpec {
     pub max_cant_rate: f64,
     /// Optional largest |cant deficiency|, rad.
     pub max_cant_deficiency: Option<f64>,
+    /// Shortest circular arc R·Δψ − Lt between the transitions, m (default 0: they may meet).
+    pub min_arc_length: f64,
     pub form: TransitionForm,
     pub posture: Posture,
     /// Dynamic coefficient fr of the closed form (default 1.2).
@@ -65,6 +67,7 @@ impl CurveDesignSpec {
             max_cant: 12f64.to_radians(),
             max_cant_rate: 0.10,
             max_cant_deficiency: None,
+            min_arc_length: 0.0,
             form: TransitionForm::Sinusoid,
             posture: Posture::Standing,
             dynamic_coefficient: DEFAULT_DYNAMIC_COEFFICIENT,
@@ -84,8 +87,8 @@ pub enum Constraint {
     CantRate,
     /// |Cd| = Cd,max.
     MaxCantDeficiency,
-    /// R·Δψ = Lt: the transitions meet, no circular arc is left.
-    NoArc,
+    /// The circular arc R·Δψ − Lt is at its minimum length (0: the transitions meet).
+    MinArcLength,
 }
 
 impl fmt::Display for Constraint {
@@ -95,7 +98,7 @@ impl fmt::Display for Constraint {
             Constraint::MaxCant => "maximum cant",
             Constraint::CantRate => "rate of change of cant",
             Constraint::MaxCantDeficiency => "maximum cant deficiency",
-            Constraint::NoArc => "no circular arc left",
+            Constraint::MinArcLength => "minimum length of the circular arc",
         })
     }
 }
@@ -157,6 +160,13 @@ impl Problem {
             positive("maximum cant deficiency", cd)?;
         }
         positive("gravity", spec.gravity)?;
+        if !(finite("minimum arc length", spec.min_arc_length)? >= 0.0) {
+            return Err(ComfortError::InvalidInput {
+                name: "minimum arc length",
+                value: spec.min_arc_length,
+                expected: "must be zero or positive (m)",
+            });
+        }
         let fr = finite("dynamic coefficient", spec.dynamic_coefficient)?;
         if fr < 1.0 {
             return Err(ComfortError::InvalidInput {
@@ -175,6 +185,11 @@ impl Problem {
                 constants: spec.posture.constants(),
             },
         })
+    }
+
+    /// Smallest radius that leaves the minimum arc between two transitions of length Lt.
+    fn min_arc_radius(&self, lt: f64) -> f64 {
+        (lt + self.spec.min_arc_length) / self.spec.deflection
     }
 
     fn balanced(&self, radius: f64) -> f64 {
@@ -235,7 +250,7 @@ impl Problem {
             });
         }
         let r_pct = self.balanced(1.0) / sum;
-        let r_arc = lt / self.spec.deflection;
+        let r_arc = self.min_arc_radius(lt);
         if r_pct >= r_arc {
             Ok(self.design(r_pct, lt, sum - cd))
         } else {
@@ -252,7 +267,7 @@ impl Problem {
     fn kufver_radius(&self, e0: f64, lt: f64) -> Option<f64> {
         let dpsi = self.spec.deflection;
         let e = |r: f64| setting_out_distance(r, lt, dpsi, self.spec.form) - e0;
-        let r_lo = lt / dpsi;
+        let r_lo = self.min_arc_radius(lt);
         // The shift is positive, so E ≥ R(1/cos(Δψ/2) − 1): R cannot exceed r_hi.
         let r_hi = e0 / (1.0 / (0.5 * dpsi).cos() - 1.0);
         if r_hi <= r_lo {
@@ -300,8 +315,8 @@ impl Problem {
                 binding.push(Constraint::MaxCantDeficiency);
             }
         }
-        if arc_length <= BINDING_TOL * total_length {
-            binding.push(Constraint::NoArc);
+        if arc_length <= self.spec.min_arc_length + BINDING_TOL * total_length {
+            binding.push(Constraint::MinArcLength);
         }
         CurveDesign {
             radius,
@@ -379,9 +394,28 @@ pub fn optimise_kufver(
 ) -> Result<CurveDesign, ComfortError> {
     let p = Problem::new(spec)?;
     let e0 = positive("setting-out distance", setting_out_distance_m)?;
-    // E is homogeneous of degree one in (R, Lt): with no arc, R = Lt/Δψ and E = Lt·E(1/Δψ, 1).
-    let per_metre = setting_out_distance(1.0 / spec.deflection, 1.0, spec.deflection, spec.form);
-    let lt_max = e0 / per_metre;
+    // The longest transition still reaching E0 with the shortest arc: E grows with Lt there.
+    let e_min_arc =
+        |lt: f64| setting_out_distance(p.min_arc_radius(lt), lt, spec.deflection, spec.form) - e0;
+    let lt_lo = 1e-9 * spec.speed;
+    let excess = e_min_arc(lt_lo);
+    if excess >= 0.0 {
+        return Err(ComfortError::Infeasible {
+            reason: format!(
+                "the smallest curve with the minimum arc of {} m passes {excess:.3} m outside \
+                 the setting-out point; lower the minimum arc length or move the point outwards",
+                spec.min_arc_length
+            ),
+        });
+    }
+    let mut lt_hi = spec.speed;
+    while e_min_arc(lt_hi) < 0.0 && lt_hi < 1e7 {
+        lt_hi *= 2.0;
+    }
+    let lt_max =
+        bisect(e_min_arc, lt_lo, lt_hi, 1e-12 * lt_hi).ok_or_else(|| ComfortError::Infeasible {
+            reason: format!("no transition length reaches the setting-out distance {e0} m"),
+        })?;
     let pct = |lt: f64| p.kufver_at(e0, lt).map_or(f64::INFINITY, |d| d.pct.total);
     let (lt, best) = scan_then_golden(pct, 1e-3 * lt_max, lt_max, 64, true, 1e-10 * lt_max);
     if !best.is_finite() {
