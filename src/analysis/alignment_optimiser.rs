@@ -160,7 +160,7 @@ impl Problem {
             positive("maximum cant deficiency", cd)?;
         }
         positive("gravity", spec.gravity)?;
-        if !(finite("minimum arc length", spec.min_arc_length)? >= 0.0) {
+        if finite("minimum arc length", spec.min_arc_length)? < 0.0 {
             return Err(ComfortError::InvalidInput {
                 name: "minimum arc length",
                 value: spec.min_arc_length,
@@ -214,10 +214,18 @@ impl Problem {
         if let Some(m) = self.spec.max_cant_deficiency {
             cd_hi = cd_hi.min(m);
         }
+        // The roll limit allows D in (fr − 1)·Cd ± half_width; outside [0, cap] ∩ that band
+        // this Cd is infeasible (−∞ keeps the function unimodal for the golden search).
         let sum = |cd: f64| {
             let pct1 = (slope * cd - c.c).max(0.0);
-            let roll_cant = (fr - 1.0) * cd + roll_scale * (p0 - pct1).max(0.0).powf(1.0 / c.h);
-            cap.min(roll_cant) + cd
+            let half_width = roll_scale * (p0 - pct1).max(0.0).powf(1.0 / c.h);
+            let centre = (fr - 1.0) * cd;
+            let d = cap.min(centre + half_width);
+            if d < (centre - half_width).max(0.0) {
+                f64::NEG_INFINITY
+            } else {
+                d + cd
+            }
         };
         let (cd, neg) = golden_min(|cd| -sum(cd), 0.0, cd_hi, 1e-13);
         (-neg, cd)
@@ -241,7 +249,7 @@ impl Problem {
     /// The design of the minimum-length method for a fixed Lt.
     fn minimum_length_at(&self, lt: f64) -> Result<CurveDesign, ComfortError> {
         let (sum, cd) = self.max_curvature_sum(lt);
-        if !(sum > 0.0) {
+        if sum.is_nan() || sum <= 0.0 {
             return Err(ComfortError::Infeasible {
                 reason: format!(
                     "no cant and radius meet PCT ≤ {} with Lt = {lt} m",
@@ -251,15 +259,25 @@ impl Problem {
         }
         let r_pct = self.balanced(1.0) / sum;
         let r_arc = self.min_arc_radius(lt);
-        if r_pct >= r_arc {
-            Ok(self.design(r_pct, lt, sum - cd))
+        let design = if r_pct >= r_arc {
+            self.design(r_pct, lt, sum - cd)
         } else {
             let d = self
                 .best_cant(r_arc, lt)
                 .ok_or_else(|| ComfortError::Infeasible {
                     reason: format!("no cant within the limits fits R = {r_arc:.1} m"),
                 })?;
-            Ok(self.design(r_arc, lt, d))
+            self.design(r_arc, lt, d)
+        };
+        if design.meets_pct_limit {
+            Ok(design)
+        } else {
+            Err(ComfortError::Infeasible {
+                reason: format!(
+                    "PCT ≤ {} cannot be met with Lt = {lt:.2} m within the cant limits",
+                    self.spec.pct_limit
+                ),
+            })
         }
     }
 
