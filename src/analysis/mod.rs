@@ -1,16 +1,37 @@
-//! Ride comfort and curve alignment design (physics core, no I/O).
+//! Ride comfort and curve alignment design (physics core: no language, session or files).
 //!
-//! - PCT (EN 12299 comfort on curve transitions): [`pct_formula`] (the formula and its
-//!   constants via [`posture`]), [`pct_time_history`] (from car-body ÿ(t), φ̇(t) with
-//!   one-second averages), [`pct_closed_form`] (from v, R, Lt, D or Cd).
-//! - Alignment optimisation of a curve between two straights: [`alignment_optimiser`]
-//!   (minimum length, Kufver's fixed setting-out point), [`setting_out`] (shift and
-//!   PI distance), [`design_tables`] (rows vs speed, PCT0, transition length).
-//! - Beyond PCT: [`weighting`] (EN 12299 Wd, Wb filters), [`mean_comfort`] (N_MV),
-//!   [`sperling`] (Wz), [`deck_acceleration`] (EN 1990 A2 check).
-//! - Support: [`transition_form`], [`moving_average`], [`filter`], [`error`].
+//! Conventions: SI units inside (m, s, m/s, m/s², rad, rad/s); car-body frame X along the
+//! track, Y to the left, Z up; PCT and PCT0 as fractions (0.0914 = 9.14 %, show with
+//! [`percent`]); every function validates its input and returns [`ComfortError`] with a
+//! message that says what to change.
 //!
-//! Units SI; angles in radians; PCT as fractions (use [`pct_formula::percent`] to show %).
+//! # PCT (EN 12299 comfort on curve transitions)
+//! - [`pct_time_history()`]`(ay, roll_rate, dt, &PctOptions) -> Result<PctTimeHistory>`:
+//!   from a run (car-body lateral acceleration, roll velocity); one-second centred
+//!   averages, the jerk of the averaged acceleration, maxima with times, PCT1/PCT2/PCT and
+//!   the averaged [`Series`] for plots. Optional zero-phase low-pass ([`PctOptions`]).
+//! - [`curve_comfort`]`(&CurveComfortSpec) -> Result<CurveComfort>`: closed form from v, R,
+//!   Lt and the cant D or deficiency Cd ([`CantInput`]), any [`TransitionForm`], fr, g.
+//! - [`PctConstants::evaluate`] (the formula; constants from [`Posture::constants`]).
+//!
+//! # Alignment of a curve between two straights
+//! - [`optimise_minimum_length`]`(&CurveDesignSpec) -> Result<CurveDesign>`: shortest
+//!   Lt + R·Δψ with PCT ≤ PCT0, D ≤ Dmax, cant rate, optional |Cd| and arc limits.
+//! - [`optimise_kufver`]`(&CurveDesignSpec, setting_out_distance) -> Result<CurveDesign>`:
+//!   least PCT through the point E0 from the intersection of the straights
+//!   ([`setting_out::setting_out_distance`] of the existing curve gives E0).
+//! - [`evaluate_curve`], [`minimum_length_at`], [`kufver_at`]: a given curve, and the best
+//!   curve for a fixed Lt. [`CurveDesign::binding`] lists the active [`Constraint`]s.
+//! - [`design_tables`]: rows ([`DesignRow`]) vs speed, vs PCT0, Ltotal vs Lt, PCT vs Lt.
+//!
+//! # Beyond PCT
+//! - [`mean_comfort()`]`(ax, ay, az, dt, &MeanComfortOptions) -> Result<MeanComfort>`: N_MV
+//!   with the EN 12299 weightings ([`Weighting::Wd`], [`Weighting::Wb`]), 5 s r.m.s., P95.
+//! - [`sperling_index`]`(a, dt, SperlingDirection, band) -> Result<SperlingIndex>`.
+//! - [`deck_acceleration_check`]`(a, dt, cutoff, limit) -> Result<DeckAccelerationCheck>`
+//!   with [`en1990_cutoff`] and [`DeckTrack::limit`] (3.5 / 5 m/s²).
+//!
+//! Support modules: [`transition_form`], [`moving_average`], [`filter`], [`error`].
 
 pub mod alignment_optimiser;
 pub mod deck_acceleration;
