@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 
 use guideway::analysis::{
-    curve_comfort, pct_time_history, percent, CantInput, CurveComfortSpec, PctOptions, Posture,
-    TransitionForm,
+    averaged_curve_comfort, curve_comfort, pct_time_history, percent, CantInput, CurveComfortSpec,
+    PctOptions, Posture, TransitionForm,
 };
 
 const V: f64 = 300.0 / 3.6;
@@ -83,6 +83,11 @@ fn other_forms_scale_with_their_max_slope() {
         // ∫f = 1/2 (each transition turns Lt/2R) and the offset moment ∫(1−ξ)f by Simpson.
         let (int_f, moment) = simpson(|x| form.value(x), |x| (1.0 - x) * form.value(x));
         assert!((int_f - 0.5).abs() < 1e-10, "{form:?}");
+        assert!((form.integral(1.0) - 0.5).abs() < 1e-14, "{form:?}");
+        for xi in [0.13, 0.5, 0.77] {
+            let (g, _) = simpson(|x| form.value(x * xi) * xi, |_| 0.0);
+            assert!((form.integral(xi) - g).abs() < 1e-10, "{form:?} G({xi})");
+        }
         assert!((moment - form.offset_moment()).abs() < 1e-10, "{form:?}");
     }
 }
@@ -308,4 +313,52 @@ fn lowpass_prefilter_leaves_slow_curves_and_removes_fast_ripple() {
     assert!(rel(f.lateral_jerk, c.lateral_jerk) < 5e-3, "{:?}", f);
     assert!(rel(f.roll_velocity, c.roll_velocity) < 1e-3);
     assert!((filtered.max_roll_velocity.time - clean.max_roll_velocity.time).abs() < 0.01);
+}
+
+#[test]
+fn every_form_time_history_matches_the_averaged_closed_form() {
+    // The library's averaged closed form against the time-history procedure on the analytic
+    // rigid-vehicle curves, for all forms, and against the sinc formulas for the sinusoid.
+    let cant = 11f64.to_radians();
+    for form in TransitionForm::ALL {
+        let run = rigid_run(form, cant, 0.002);
+        let r = pct_time_history(&run.ay, &run.roll, run.dt, &rigid_options()).unwrap();
+        let spec = CurveComfortSpec {
+            form,
+            dynamic_coefficient: 1.0,
+            ..sml(CantInput::Cant(cant))
+        };
+        let avg = averaged_curve_comfort(&spec, 1.0).unwrap();
+        let (q, a) = (r.quantities, avg.quantities);
+        assert!(
+            (q.roll_velocity / a.roll_velocity - 1.0).abs() < 1e-5,
+            "{form:?}"
+        );
+        assert!(
+            (q.lateral_jerk / a.lateral_jerk - 1.0).abs() < 1e-5,
+            "{form:?}"
+        );
+        assert!((q.lateral_acceleration / a.lateral_acceleration - 1.0).abs() < 1e-9);
+        assert!((r.pct.total - avg.pct.total).abs() < 1e-6, "{form:?}");
+        // Tiny window: the plain closed form.
+        let plain = curve_comfort(&spec).unwrap();
+        let tiny = averaged_curve_comfort(&spec, 1e-4).unwrap();
+        assert!(
+            (tiny.pct.total / plain.pct.total - 1.0).abs() < 1e-6,
+            "{form:?}"
+        );
+    }
+    let spec = CurveComfortSpec {
+        dynamic_coefficient: 1.0,
+        ..sml(CantInput::Deficiency(0.0))
+    };
+    let avg = averaged_curve_comfort(&spec, 1.0).unwrap();
+    let delta = V / LT;
+    let sinc = (PI * delta).sin() / (PI * delta);
+    let plain = curve_comfort(&spec).unwrap();
+    assert!(
+        (avg.quantities.roll_velocity / plain.quantities.roll_velocity - (1.0 + sinc) / 2.0).abs()
+            < 1e-12
+    );
+    assert!((percent(avg.pct.total) - 8.32).abs() < 0.01);
 }

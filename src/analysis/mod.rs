@@ -11,7 +11,8 @@
 //!   averages, the jerk of the averaged acceleration, maxima with times, PCT1/PCT2/PCT and
 //!   the averaged [`Series`] for plots. Optional zero-phase low-pass ([`PctOptions`]).
 //! - [`curve_comfort`]`(&CurveComfortSpec) -> Result<CurveComfort>`: closed form from v, R,
-//!   Lt and the cant D or deficiency Cd ([`CantInput`]), any [`TransitionForm`], fr, g.
+//!   Lt and the cant D or deficiency Cd ([`CantInput`]), any [`TransitionForm`], fr, g;
+//!   [`averaged_curve_comfort`] is the same made consistent with the 1 s averages.
 //! - [`PctConstants::evaluate`] (the formula; constants from [`Posture::constants`]).
 //!
 //! # Alignment of a curve between two straights
@@ -61,7 +62,9 @@ pub use design_tables::DesignRow;
 pub use error::ComfortError;
 pub use mean_comfort::{mean_comfort, ComfortRating, MeanComfort, MeanComfortOptions};
 pub use moving_average::{Peak, Series};
-pub use pct_closed_form::{curve_comfort, CantInput, CurveComfort, CurveComfortSpec};
+pub use pct_closed_form::{
+    averaged_curve_comfort, curve_comfort, CantInput, CurveComfort, CurveComfortSpec,
+};
 pub use pct_formula::{percent, PctQuantities, PctValue};
 pub use pct_time_history::{pct_time_history, PctOptions, PctTimeHistory};
 pub use posture::{PctConstants, Posture};

@@ -113,6 +113,44 @@ pub fn curve_comfort(spec: &CurveComfortSpec) -> Result<CurveComfort, ComfortErr
     })
 }
 
+/// The closed form made consistent with centred moving averages over `window` (s), as the
+/// time-history procedure applies them to the quasi-static response.
+///
+/// With Δ = v·T/Lt the averaged slope at the transition midpoint is
+/// (f(½ + Δ/2) − f(½ − Δ/2))/Δ (roll velocity), and the jerk of the averaged acceleration is
+/// (G(½ + Δ) − 2G(½) + G(½ − Δ))/Δ² times v/Lt, with G = ∫f (f extended by 0 before and 1
+/// after the transition). These replace f′max; both maxima sit at the midpoint because
+/// f′ is symmetric and unimodal for every form. For the sinusoid they are 1 + sinc(Δ) and
+/// 1 + sinc²(Δ), sinc(Δ) = sin(πΔ)/(πΔ), instead of 2; for the clothoid both are 1 while
+/// Δ ≤ 1/2. The lateral acceleration keeps g·fr·Cd: the arc is assumed longer than T.
+/// `window → 0` gives [`curve_comfort`].
+pub fn averaged_curve_comfort(
+    spec: &CurveComfortSpec,
+    window: f64,
+) -> Result<CurveComfort, ComfortError> {
+    positive("averaging window", window)?;
+    let plain = curve_comfort(spec)?;
+    let form = spec.form;
+    let delta = spec.speed * window / spec.transition_length;
+    let roll_slope =
+        (form.extended_value(0.5 + 0.5 * delta) - form.extended_value(0.5 - 0.5 * delta)) / delta;
+    let jerk_slope = (form.integral(0.5 + delta) - 2.0 * form.integral(0.5)
+        + form.integral(0.5 - delta))
+        / (delta * delta);
+    let fmax = form.max_slope();
+    let q = plain.quantities;
+    let quantities = PctQuantities {
+        lateral_acceleration: q.lateral_acceleration,
+        lateral_jerk: q.lateral_jerk * jerk_slope / fmax,
+        roll_velocity: q.roll_velocity * roll_slope / fmax,
+    };
+    Ok(CurveComfort {
+        quantities,
+        pct: spec.posture.constants().evaluate(&quantities),
+        ..plain
+    })
+}
+
 /// The closed form with validated constants, for the optimiser's inner loops.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct ClosedForm {

@@ -63,6 +63,37 @@ impl TransitionForm {
         }
     }
 
+    /// f extended beyond the transition: 0 before (ξ < 0), 1 after (ξ > 1).
+    pub fn extended_value(self, xi: f64) -> f64 {
+        if xi <= 0.0 {
+            0.0
+        } else if xi >= 1.0 {
+            1.0
+        } else {
+            self.value(xi)
+        }
+    }
+
+    /// G(ξ) = ∫₀^ξ f, with f extended as in [`Self::extended_value`] (G = ξ − 1/2 for ξ ≥ 1).
+    pub fn integral(self, xi: f64) -> f64 {
+        if xi <= 0.0 {
+            return 0.0;
+        }
+        if xi >= 1.0 {
+            return xi - 0.5;
+        }
+        let x = xi;
+        match self {
+            TransitionForm::Clothoid => 0.5 * x * x,
+            TransitionForm::FifthOrder => x * x * x * (1.0 - 0.5 * x),
+            TransitionForm::SeventhOrder => x.powi(4) * (2.5 - 3.0 * x + x * x),
+            TransitionForm::HalfWaveSine => 0.5 * (x - (PI * x).sin() / PI),
+            TransitionForm::Sinusoid => {
+                0.5 * x * x + ((2.0 * PI * x).cos() - 1.0) / (4.0 * PI * PI)
+            }
+        }
+    }
+
     /// Largest slope f′max (at ξ = 1/2 for the smooth forms).
     pub fn max_slope(self) -> f64 {
         match self {
