@@ -1,6 +1,6 @@
 //! `help`: every command with a synopsis and an example, every kind with its keys.
 
-use super::commands::{names, COMMANDS};
+use super::commands::{all, names};
 use super::{format, Fail, OutLine, Session};
 use crate::lang::ast::Command;
 use crate::lang::{suggest, units, CommandError};
@@ -133,7 +133,7 @@ fn topic_lines(t: &str) -> Option<Vec<String>> {
     if let Some(k) = Kind::from_keyword(t) {
         return Some(kind_help(k));
     }
-    if let Some(c) = COMMANDS.iter().find(|c| c.name == t) {
+    if let Some(c) = all().find(|c| c.name == t) {
         return Some(vec![
             format!("{}", c.synopsis),
             format!("  {}", c.help),

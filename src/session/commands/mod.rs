@@ -25,7 +25,9 @@ pub struct CommandSpec {
     pub run: Handler,
 }
 
-pub static COMMANDS: &[CommandSpec] = &[
+/// The core commands; each further group (comfort, track, viaduct, train, run …)
+/// lives in its own file with its own table, listed in [`GROUPS`].
+pub static CORE: &[CommandSpec] = &[
     CommandSpec {
         name: "help",
         synopsis: "help [COMMAND | KIND | units | channels | language]",
@@ -140,16 +142,24 @@ pub static COMMANDS: &[CommandSpec] = &[
     },
 ];
 
+/// Every command table.
+pub static GROUPS: &[&[CommandSpec]] = &[CORE];
+
+/// Every command, in table order.
+pub fn all() -> impl Iterator<Item = &'static CommandSpec> {
+    GROUPS.iter().flat_map(|g| g.iter())
+}
+
 /// Names of all commands, including the kinds that define objects.
 pub fn names() -> Vec<&'static str> {
-    let mut v: Vec<&str> = COMMANDS.iter().map(|c| c.name).collect();
+    let mut v: Vec<&str> = all().map(|c| c.name).collect();
     v.extend(Kind::ALL.iter().map(|k| k.keyword()));
     v.sort();
     v
 }
 
 pub fn find(name: &str) -> Option<&'static CommandSpec> {
-    COMMANDS.iter().find(|c| c.name == name)
+    all().find(|c| c.name == name)
 }
 
 pub fn dispatch(
