@@ -97,11 +97,7 @@ pub fn run(
     let lines: Vec<String> = match topic {
         None => {
             let mut v = vec!["commands:".to_string()];
-            v.extend(
-                COMMANDS
-                    .iter()
-                    .map(|c| format!("  {:<10} {}", c.name, c.synopsis)),
-            );
+            v.extend(all().map(|c| format!("  {:<10} {}", c.name, c.synopsis)));
             v.push("objects (define with KIND NAME key=value …):".into());
             v.extend(
                 Kind::ALL
