@@ -1,0 +1,133 @@
+//! The shape f(ξ) shared by curvature and cant along a transition (physics.md §4).
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Transition shape: curvature and height difference both go from their start to their end
+/// value as `start + (end − start)·f(ξ)`, `ξ = (s − s_start)/L0 ∈ [0, 1]`, `f(0) = 0`,
+/// `f(1) = 1`. Every form has `∫₀¹ f dξ = 1/2`, so a transition turns the track by
+/// `L0·(k_start + k_end)/2` whatever its form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum TransitionForm {
+    /// Linear curvature `f = ξ` (cubic parabola in plan; the clothoid).
+    Clothoid,
+    /// `f = 3ξ² − 2ξ³`.
+    FifthOrder,
+    /// `f = 10ξ³ − 15ξ⁴ + 6ξ⁵`.
+    SeventhOrder,
+    /// Half-wave cosine `f = (1 − cos πξ)/2`.
+    HalfWaveCosine,
+    /// The SML sinusoid `f = ξ − sin(2πξ)/(2π)`.
+    Sinusoid,
+}
+
+/// Alias: the cubic parabola is the clothoid's small-angle plan form.
+pub const CUBIC_PARABOLA: TransitionForm = TransitionForm::Clothoid;
+
+impl TransitionForm {
+    /// All forms, for sweeps and tests.
+    pub const ALL: [TransitionForm; 5] = [
+        TransitionForm::Clothoid,
+        TransitionForm::FifthOrder,
+        TransitionForm::SeventhOrder,
+        TransitionForm::HalfWaveCosine,
+        TransitionForm::Sinusoid,
+    ];
+
+    /// Short lowercase name (for tables and messages).
+    pub fn name(self) -> &'static str {
+        match self {
+            TransitionForm::Clothoid => "clothoid",
+            TransitionForm::FifthOrder => "fifth-order",
+            TransitionForm::SeventhOrder => "seventh-order",
+            TransitionForm::HalfWaveCosine => "half-wave-cosine",
+            TransitionForm::Sinusoid => "sinusoid",
+        }
+    }
+
+    /// f(ξ).
+    pub fn f(self, x: f64) -> f64 {
+        match self {
+            TransitionForm::Clothoid => x,
+            TransitionForm::FifthOrder => x * x * (3.0 - 2.0 * x),
+            TransitionForm::SeventhOrder => x * x * x * (10.0 + x * (-15.0 + 6.0 * x)),
+            TransitionForm::HalfWaveCosine => 0.5 * (1.0 - (PI * x).cos()),
+            TransitionForm::Sinusoid => x - (2.0 * PI * x).sin() / (2.0 * PI),
+        }
+    }
+
+    /// df/dξ.
+    pub fn df(self, x: f64) -> f64 {
+        match self {
+            TransitionForm::Clothoid => 1.0,
+            TransitionForm::FifthOrder => 6.0 * x * (1.0 - x),
+            TransitionForm::SeventhOrder => 30.0 * x * x * (1.0 - x) * (1.0 - x),
+            TransitionForm::HalfWaveCosine => 0.5 * PI * (PI * x).sin(),
+            TransitionForm::Sinusoid => 1.0 - (2.0 * PI * x).cos(),
+        }
+    }
+
+    /// d²f/dξ².
+    pub fn ddf(self, x: f64) -> f64 {
+        match self {
+            TransitionForm::Clothoid => 0.0,
+            TransitionForm::FifthOrder => 6.0 - 12.0 * x,
+            TransitionForm::SeventhOrder => 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x),
+            TransitionForm::HalfWaveCosine => 0.5 * PI * PI * (PI * x).cos(),
+            TransitionForm::Sinusoid => 2.0 * PI * (2.0 * PI * x).sin(),
+        }
+    }
+
+    /// ∫₀^ξ f dξ (gives the yaw in closed form).
+    pub fn integral(self, x: f64) -> f64 {
+        match self {
+            TransitionForm::Clothoid => 0.5 * x * x,
+            TransitionForm::FifthOrder => x * x * x * (1.0 - 0.5 * x),
+            TransitionForm::SeventhOrder => x.powi(4) * (2.5 + x * (-3.0 + x)),
+            TransitionForm::HalfWaveCosine => 0.5 * x - (PI * x).sin() / (2.0 * PI),
+            TransitionForm::Sinusoid => {
+                0.5 * x * x + ((2.0 * PI * x).cos() - 1.0) / (4.0 * PI * PI)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Derivatives and integral against central differences / Simpson, and end values.
+    #[test]
+    fn forms_are_consistent() {
+        for form in TransitionForm::ALL {
+            assert!(form.f(0.0).abs() < 1e-15 && (form.f(1.0) - 1.0).abs() < 1e-15);
+            assert!((form.integral(1.0) - 0.5).abs() < 1e-14, "{}", form.name());
+            let h = 1e-5;
+            for i in 1..20 {
+                let x = i as f64 / 20.0;
+                let df = (form.f(x + h) - form.f(x - h)) / (2.0 * h);
+                let ddf = (form.df(x + h) - form.df(x - h)) / (2.0 * h);
+                assert!((df - form.df(x)).abs() < 1e-8, "{} df at {x}", form.name());
+                assert!(
+                    (ddf - form.ddf(x)).abs() < 1e-7,
+                    "{} ddf at {x}",
+                    form.name()
+                );
+                // Simpson on [0, x] with 200 panels.
+                let n = 200;
+                let dx = x / n as f64;
+                let mut sum = form.f(0.0) + form.f(x);
+                for j in 1..n {
+                    let w = if j % 2 == 1 { 4.0 } else { 2.0 };
+                    sum += w * form.f(j as f64 * dx);
+                }
+                let simpson = sum * dx / 3.0;
+                assert!(
+                    (simpson - form.integral(x)).abs() < 1e-10,
+                    "{} F at {x}",
+                    form.name()
+                );
+            }
+        }
+    }
+}

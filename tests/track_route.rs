@@ -1,0 +1,397 @@
+//! Route geometry against closed forms, independent integrations and the spec's numbers.
+
+use guideway::track::presets::*;
+use guideway::track::*;
+use nalgebra::{Rotation3, Vector3};
+use std::f64::consts::PI;
+
+const HG: f64 = SML_GAUGE;
+
+fn build(spec: &RouteSpec) -> Route {
+    Route::build(spec).expect("valid route")
+}
+
+/// Composite Simpson of (cos ψ, sin ψ) on [0, s] with `n` (even) panels.
+fn simpson_plan(yaw: impl Fn(f64) -> f64, s: f64, n: usize) -> [f64; 2] {
+    let h = s / n as f64;
+    let mut acc = [0.0; 2];
+    for j in 0..=n {
+        let w = if j == 0 || j == n {
+            1.0
+        } else if j % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        let (sn, cs) = yaw(j as f64 * h).sin_cos();
+        acc[0] += w * cs;
+        acc[1] += w * sn;
+    }
+    [acc[0] * h / 3.0, acc[1] * h / 3.0]
+}
+
+/// A circle of R = 3300 m integrated by the transition path (start state = end state)
+/// against x = R sin(s/R), y = R(1 − cos(s/R)): < 1 mm over 1 km required, 1 µm asserted.
+#[test]
+fn constant_curvature_transition_matches_closed_form_circle() {
+    let r = 3300.0;
+    let cant = Cant::degrees(12.0);
+    let spec = RouteSpec::new(HG).circular(1.0, r, cant).transition(
+        1000.0,
+        TransitionForm::Sinusoid,
+        CurveState::radius(r, cant),
+    );
+    let route = build(&spec);
+    for i in 0..=100 {
+        let s = 10.01 * i as f64;
+        let c = route.centreline(s);
+        let (x, y) = (r * (s / r).sin(), r * (1.0 - (s / r).cos()));
+        assert!(
+            (c.x - x).abs() < 1e-6 && (c.y - y).abs() < 1e-6,
+            "s={s}: {c:?} vs ({x},{y})"
+        );
+        assert!((c.z - 0.5 * HG * 12f64.to_radians().sin()).abs() < 1e-12);
+        assert!((route.yaw(s) - s / r).abs() < 1e-12);
+    }
+}
+
+/// Clothoid (k = s/A², A² = R·L) against the Fresnel power series, < 1 µm over 1 km.
+#[test]
+fn clothoid_matches_fresnel_series() {
+    let (r, l) = (3300.0, 1000.0);
+    let spec = RouteSpec::new(HG).transition(
+        l,
+        TransitionForm::Clothoid,
+        CurveState::radius(r, Cant::ZERO),
+    );
+    let route = build(&spec);
+    let a2 = r * l;
+    for i in 0..=50 {
+        let s = 20.0 * i as f64;
+        let (mut x, mut y) = (0.0, 0.0);
+        let mut fact = 1.0; // (2n)! then (2n+1)!
+        for n in 0..12 {
+            let nf = n as f64;
+            if n > 0 {
+                fact *= 2.0 * nf - 1.0;
+                fact *= 2.0 * nf;
+            }
+            let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
+            x += sign * s.powf(4.0 * nf + 1.0)
+                / ((2.0 * a2).powf(2.0 * nf) * fact * (4.0 * nf + 1.0));
+            y += sign * s.powf(4.0 * nf + 3.0)
+                / ((2.0 * a2).powf(2.0 * nf + 1.0) * fact * (2.0 * nf + 1.0) * (4.0 * nf + 3.0));
+        }
+        let c = route.centreline(s);
+        assert!(
+            (c.x - x).abs() < 1e-6 && (c.y - y).abs() < 1e-6,
+            "s={s}: {c:?} vs ({x},{y})"
+        );
+    }
+}
+
+/// Every form, 1 km transition to R = 1000 m, against a refined Simpson integration of the
+/// closed-form yaw (200 000 panels): < 1 µm.
+#[test]
+fn all_forms_match_refined_simpson() {
+    let (r, l) = (1000.0, 1000.0);
+    for form in TransitionForm::ALL {
+        let spec = RouteSpec::new(HG).straight(50.0).transition(
+            l,
+            form,
+            CurveState::radius(-r, Cant::degrees(6.0)),
+        );
+        let route = build(&spec);
+        let yaw = |u: f64| -l / r * form.integral(u / l);
+        for &u in &[137.3, 500.0, 1000.0] {
+            let p = simpson_plan(yaw, u, 200_000);
+            let c = route.centreline(50.0 + u);
+            assert!(
+                (c.x - 50.0 - p[0]).abs() < 1e-6 && (c.y - p[1]).abs() < 1e-6,
+                "{}: u={u}: {c:?} vs {p:?}",
+                form.name()
+            );
+        }
+        // Total turning L/(2R) for every form, in the right direction.
+        assert!((route.yaw(1050.0) + l / (2.0 * r)).abs() < 1e-12);
+    }
+}
+
+/// Rails: the lower (inner) rail is level, the outer raised by hg·sin φ, centreline is the
+/// midpoint, rails hg apart; rotation = Rz(ψ)·Rx(roll) built independently.
+#[test]
+fn rails_and_rotation_on_sml_transition() {
+    let route = build(&sml_transition(0.0));
+    let end_cant = 12f64.to_radians();
+    for i in 0..=420 {
+        let s = i as f64 + 0.37;
+        let p = route.point(s);
+        let (inner, outer) = (p.inner_rail(), p.outer_rail());
+        assert_eq!(
+            p.inner_side(),
+            Side::Left,
+            "left-hand curve: inner rail is the left one"
+        );
+        assert!(
+            inner.z.abs() < 1e-12,
+            "inner rail level at s={s}: {}",
+            inner.z
+        );
+        assert!((outer.z - HG * p.cant.sin()).abs() < 1e-12);
+        assert!((p.hd - HG * p.cant.sin()).abs() < 1e-12);
+        assert!(((inner + outer) * 0.5 - p.centreline).norm() < 1e-12);
+        assert!(((outer - inner).norm() - HG).abs() < 1e-12);
+        assert!(p.cant >= -1e-15 && p.cant <= end_cant + 1e-12);
+        assert!((p.roll + p.cant).abs() < 1e-15, "left curve: roll = −cant");
+        let rz = Rotation3::from_axis_angle(&Vector3::z_axis(), p.yaw);
+        let rx = Rotation3::from_axis_angle(&Vector3::x_axis(), p.roll);
+        assert!(((rz * rx).matrix() - p.rotation).norm() < 1e-14);
+        assert!((route.rail(Side::Right, s) - outer).norm() < 1e-12);
+        // Normal tilts towards the centre of curvature (left, +Y at small yaw).
+        if p.cant > 1e-3 {
+            assert!(p.rotation[(1, 2)] > 0.0);
+        }
+    }
+    let end = route.point(route.length());
+    assert!((end.curvature - 1.0 / 3300.0).abs() < 1e-15);
+    assert!((end.hd - HG * end_cant.sin()).abs() < 1e-12);
+    assert!((end.cant - end_cant).abs() < 1e-12);
+}
+
+/// Derivatives reported by the route against central differences of its own values.
+#[test]
+fn derivatives_match_central_differences() {
+    let route = build(
+        &RouteSpec::new(HG)
+            .straight(10.0)
+            .transition(
+                300.0,
+                TransitionForm::SeventhOrder,
+                CurveState::radius(2000.0, Cant::degrees(10.0)),
+            )
+            .transition(
+                400.0,
+                TransitionForm::HalfWaveCosine,
+                CurveState::radius(-1500.0, Cant::degrees(8.0)),
+            ),
+    );
+    let h = 1e-3;
+    for i in 1..70 {
+        let s = 10.0 * i as f64 + 0.5;
+        let (m, p0, pp) = (route.point(s - h), route.point(s), route.point(s + h));
+        let d = |a: f64, b: f64| (b - a) / (2.0 * h);
+        assert!(
+            (d(m.curvature, pp.curvature) - p0.dcurvature).abs() < 1e-12,
+            "k' at {s}"
+        );
+        assert!((d(m.yaw, pp.yaw) - p0.curvature).abs() < 1e-10, "ψ' at {s}");
+        assert!((d(m.roll, pp.roll) - p0.droll).abs() < 1e-9, "φ' at {s}");
+        assert!(
+            (d(m.droll, pp.droll) - p0.ddroll).abs() < 1e-9,
+            "φ'' at {s}"
+        );
+        if m.direction == pp.direction {
+            assert!((d(m.hd, pp.hd) - p0.dhd).abs() < 1e-9, "HD' at {s}");
+            assert!((d(m.cant, pp.cant) - p0.dcant).abs() < 1e-9, "cant' at {s}");
+        }
+        let dc = (pp.centreline - m.centreline) / (2.0 * h);
+        let ddc = (pp.centreline - 2.0 * p0.centreline + m.centreline) / (h * h);
+        assert!((dc - p0.dcentreline).norm() < 1e-8, "c' at {s}");
+        assert!((ddc - p0.ddcentreline).norm() < 1e-4, "c'' at {s}");
+    }
+}
+
+/// Reverse curve: a single transition from R = +2000 m, 8° to R = −2000 m, 8°: curvature
+/// and roll pass through zero together at the midpoint, roll changes sign.
+#[test]
+fn reverse_curve_transition() {
+    let cant = Cant::degrees(8.0);
+    let route = build(
+        &RouteSpec::new(HG)
+            .circular(50.0, 2000.0, cant)
+            .transition(
+                400.0,
+                TransitionForm::Sinusoid,
+                CurveState::radius(-2000.0, cant),
+            )
+            .circular(50.0, -2000.0, cant),
+    );
+    let mid = route.point(250.0);
+    assert!(mid.curvature.abs() < 1e-15 && mid.roll.abs() < 1e-12);
+    let (a, b) = (route.point(40.0), route.point(460.0));
+    assert!(
+        (a.roll + 8f64.to_radians()).abs() < 1e-12,
+        "left curve: right rail up"
+    );
+    assert!(
+        (b.roll - 8f64.to_radians()).abs() < 1e-12,
+        "right curve: left rail up"
+    );
+    assert!((a.cant - b.cant).abs() < 1e-12 && a.cant > 0.0);
+    assert_eq!(b.inner_side(), Side::Right);
+    // Transition turns by L·(k0 + k1)/2 = 0: net yaw after the S equals the first arc's.
+    assert!((route.yaw(450.0) - 50.0 / 2000.0).abs() < 1e-12);
+    for s in [100.0, 249.0, 251.0, 400.0] {
+        assert!(route.rail(route.point(s).inner_side(), s).z.abs() < 1e-12);
+    }
+}
+
+/// Sections join continuously in position, yaw, curvature and cant (sinusoid ends smooth).
+#[test]
+fn continuity_at_section_joints() {
+    let route = build(&sml_full_curve(100.0, 100.0).unwrap());
+    for b in route.section_bounds().iter().skip(1) {
+        let (m, p) = (route.point(b.start - 1e-9), route.point(b.start + 1e-9));
+        assert!(
+            (m.centreline - p.centreline).norm() < 1e-8,
+            "joint at {}",
+            b.start
+        );
+        assert!((m.yaw - p.yaw).abs() < 1e-12 && (m.curvature - p.curvature).abs() < 1e-12);
+        assert!((m.cant - p.cant).abs() < 1e-10);
+    }
+}
+
+/// SML curve between straights: length Lt + RΔψ = 1213.02 m, total turning 0.255 rad, and
+/// the distance from the straights' intersection to the arc midpoint against the
+/// setting-out formula of physics.md §9 (27.70 m; the shift is a small-angle formula: 5 mm tolerance).
+#[test]
+fn sml_full_curve_geometry() {
+    let builder = sml_full_curve_builder(200.0, 200.0);
+    assert!((builder.curve_length() - 1213.02).abs() < 0.01);
+    let route = build(&builder.route_spec().unwrap());
+    assert!((route.length() - 1613.02).abs() < 0.01);
+    let end = route.point(route.length());
+    assert!((end.yaw - 0.255).abs() < 1e-12);
+    assert!(end.curvature == 0.0 && end.hd == 0.0);
+    // Straights: y = 0 before, line through the end point with heading 0.255 after.
+    let pe = end.centreline;
+    let t = pe.y / 0.255f64.sin(); // distance back along the exit line to y = 0
+    let pi = Vector3::new(pe.x - t * 0.255f64.cos(), 0.0, 0.0);
+    let mid = route.centreline(200.0 + builder.curve_length() / 2.0);
+    let d = ((mid - pi).xy()).norm();
+    let (r, lt, dpsi): (f64, f64, f64) = (3300.0, SML_TRANSITION_LENGTH, 0.255);
+    let y = lt * lt / (6.0 * r) * (1.0 - 3.0 / (2.0 * PI * PI));
+    let tau = lt / (2.0 * r);
+    let w = y - r * (1.0 - tau.cos());
+    let formula = (r + w) / (dpsi / 2.0).cos() - r;
+    assert!((formula - 27.70).abs() < 0.01, "formula {formula}");
+    assert!(
+        (d - formula).abs() < 0.005,
+        "route {d} vs formula {formula}"
+    );
+}
+
+/// Balanced cant at 300 km/h (validation.md #8) and deficiency of the SML curve.
+#[test]
+fn balanced_cant_and_deficiency() {
+    let v = 300.0 / 3.6;
+    let g = 9.81;
+    for (r, deg) in [
+        (2500.0, 16.0),
+        (3000.0, 13.0),
+        (3300.0, 12.0),
+        (5000.0, 8.0),
+        (7500.0, 5.4),
+        (10000.0, 4.0),
+    ] {
+        let route = build(&sml_circular_case(10.0, r, Cant::ZERO));
+        let bal = route.point(5.0).balanced_cant(v, g).to_degrees();
+        assert!((bal - deg).abs() < 0.3, "R={r}: {bal}° vs about {deg}°");
+    }
+    let route = build(&sml_circular_default());
+    let p = route.point(10.0);
+    let cd = p.cant_deficiency(v, g);
+    assert!((cd - (v * v / (g * 3300.0) - 12f64.to_radians())).abs() < 1e-15);
+    let ua = p.unbalanced_lateral_acceleration(v, g);
+    let phi = 12f64.to_radians();
+    assert!((ua - (v * v / 3300.0 * phi.cos() - g * phi.sin())).abs() < 1e-12);
+}
+
+/// RHD on the sinusoidal transition peaks at the midpoint with v·2·HD1/L0 (f′(½) = 2).
+#[test]
+fn rhd_peaks_mid_transition() {
+    let route = build(&sml_transition(0.0));
+    let v = 300.0 / 3.6;
+    let rows = route.sample(0.0, route.length(), 0.5, v, 9.81);
+    assert_eq!(rows.len(), (route.length() / 0.5).floor() as usize + 1);
+    let peak = rows.iter().max_by(|a, b| a.rhd.total_cmp(&b.rhd)).unwrap();
+    let mid = SML_SPAN + SML_TRANSITION_LENGTH / 2.0;
+    assert!((peak.s - mid).abs() <= 0.5, "peak at {} vs {mid}", peak.s);
+    let hd1 = HG * 12f64.to_radians().sin();
+    assert!((peak.rhd - v * 2.0 * hd1 / SML_TRANSITION_LENGTH).abs() < 1e-5);
+    assert_eq!(RouteSample::COLUMNS.len(), peak.values().len());
+}
+
+/// Typed errors for bad input, with messages that say what to change.
+#[test]
+fn validation_errors() {
+    let e = |spec: RouteSpec| Route::build(&spec).unwrap_err();
+    assert!(matches!(e(RouteSpec::new(HG)), RouteError::Empty));
+    assert!(matches!(
+        e(RouteSpec::new(HG).straight(-1.0)),
+        RouteError::BadLength { index: 0, .. }
+    ));
+    assert!(matches!(
+        e(RouteSpec::new(HG)
+            .straight(1.0)
+            .circular(10.0, 0.0, Cant::ZERO)),
+        RouteError::BadRadius { index: 1, .. }
+    ));
+    let err = e(RouteSpec::new(HG).circular(10.0, 300.0, Cant::degrees(95.0)));
+    assert!(matches!(err, RouteError::CantTooLarge { .. }) && err.to_string().contains("90°"));
+    assert!(matches!(
+        e(RouteSpec::new(HG).circular(10.0, 300.0, Cant::HeightDifference(2.5))),
+        RouteError::CantTooLarge { .. }
+    ));
+    assert!(matches!(
+        e(RouteSpec::new(HG).transition(
+            10.0,
+            TransitionForm::Sinusoid,
+            CurveState {
+                curvature: 0.0,
+                cant: Cant::degrees(3.0)
+            }
+        )),
+        RouteError::CantWithoutCurvature { .. }
+    ));
+    assert!(matches!(
+        e(RouteSpec::new(0.0).straight(1.0)),
+        RouteError::BadGauge(_)
+    ));
+    let mut b = sml_full_curve_builder(0.0, 0.0);
+    b.radius = 1000.0; // R·Δψ = 255 m < Lt = 371.52 m
+    let err = b.route_spec().unwrap_err();
+    assert!(
+        matches!(err, RouteError::TransitionsOverlap { .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("overlap"));
+}
+
+/// HD given as a height difference equals the same cant given as an angle.
+#[test]
+fn cant_as_height_difference() {
+    let hd = 0.47;
+    let a = build(&sml_circular_case(10.0, 3300.0, Cant::HeightDifference(hd)));
+    let b = build(&sml_circular_case(
+        10.0,
+        3300.0,
+        Cant::Angle((hd / HG).asin()),
+    ));
+    assert!((a.cant(5.0) - b.cant(5.0)).abs() < 1e-15);
+    assert!((a.hd(5.0) - hd).abs() < 1e-15);
+    assert!(
+        (a.cant(5.0).to_degrees() - 12.11).abs() < 0.01,
+        "h0 = 0.47 m ≈ 12°"
+    );
+}
+
+/// Serde round trip of a spec (the lead stores specs in the model).
+#[test]
+fn spec_round_trips_through_json() {
+    let spec = sml_full_curve(10.0, 10.0).unwrap();
+    let json = serde_json::to_string(&spec).unwrap();
+    let back: RouteSpec = serde_json::from_str(&json).unwrap();
+    assert_eq!(spec, back);
+}
