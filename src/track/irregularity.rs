@@ -1,0 +1,313 @@
+//! Guideway irregularity field: four independent profiles along the route.
+//!
+//! Signs: vertical irregularity positive **up** (rail surface raised), lateral positive
+//! to the **left** (+Y of the track frame); values in metres. Each profile is a
+//! spectral-representation sample of its PSD (see [`super::spectral_profile`]) plus,
+//! optionally, the stator installation error. The field covers `[start, end]`; outside
+//! it every profile is zero (rigid, perfect track).
+
+use super::alignment::Side;
+use super::error::IrregularityError;
+use super::psd::{check_band, Psd, DEFAULT_BAND};
+use super::spectral_profile::{GridProfile, SpectralTerms};
+use super::stator_error::{StatorError, StatorOffsets};
+use serde::{Deserialize, Serialize};
+
+/// Default number of spectral terms.
+pub const DEFAULT_TERMS: usize = 2000;
+/// Default largest grid step of the precomputed profiles, m.
+pub const DEFAULT_GRID_STEP: f64 = 0.02;
+
+/// Band of the medium/low-speed preset, rad/m (see [`IrregularitySpec::low_speed`]).
+pub const LOW_SPEED_BAND: [f64; 2] = [0.1, 24.0];
+
+/// One of the four profiles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Profile {
+    LeftVertical,
+    RightVertical,
+    LeftLateral,
+    RightLateral,
+}
+
+impl Profile {
+    pub const ALL: [Profile; 4] = [
+        Profile::LeftVertical,
+        Profile::RightVertical,
+        Profile::LeftLateral,
+        Profile::RightLateral,
+    ];
+
+    /// The profile of one rail and plane.
+    pub fn of(side: Side, vertical: bool) -> Profile {
+        match (side, vertical) {
+            (Side::Left, true) => Profile::LeftVertical,
+            (Side::Right, true) => Profile::RightVertical,
+            (Side::Left, false) => Profile::LeftLateral,
+            (Side::Right, false) => Profile::RightLateral,
+        }
+    }
+
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    pub fn is_vertical(self) -> bool {
+        matches!(self, Profile::LeftVertical | Profile::RightVertical)
+    }
+
+    /// Column name (CSV).
+    pub fn name(self) -> &'static str {
+        match self {
+            Profile::LeftVertical => "left_vertical",
+            Profile::RightVertical => "right_vertical",
+            Profile::LeftLateral => "left_lateral",
+            Profile::RightLateral => "right_lateral",
+        }
+    }
+}
+
+/// What to sample: PSDs per plane (None = no irregularity in that plane), band, terms,
+/// seed, stator error and grid step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IrregularitySpec {
+    pub vertical: Option<Psd>,
+    pub lateral: Option<Psd>,
+    /// [Ω1, Ω2], rad/m.
+    pub band: [f64; 2],
+    pub terms: usize,
+    pub seed: u64,
+    pub stator: Option<StatorError>,
+    /// Largest grid step of the precomputed profiles, m (the actual step is 2π/(MΔΩ)).
+    pub grid_step: f64,
+}
+
+impl IrregularitySpec {
+    /// SML: sign-corrected high-speed vertical and lateral sets, 2000 terms, default band,
+    /// 0…1 mm stator error per pole pitch on the vertical profiles.
+    pub fn sml(seed: u64) -> IrregularitySpec {
+        IrregularitySpec {
+            vertical: Some(Psd::sml_vertical()),
+            lateral: Some(Psd::sml_lateral()),
+            band: DEFAULT_BAND,
+            terms: DEFAULT_TERMS,
+            seed,
+            stator: Some(StatorError::default()),
+            grid_step: DEFAULT_GRID_STEP,
+        }
+    }
+
+    /// Medium/low-speed sets (Zhang 2011), no stator error. The vertical set as printed
+    /// has a spurious pole pair: S < 0 for 0.0345 < Ω < 0.0756 rad/m and S → ∞ at its
+    /// edges, so this preset starts the band at [`LOW_SPEED_BAND`]`[0]` = 0.1 rad/m
+    /// (wavelength 63 m) instead of 0.042.
+    pub fn low_speed(seed: u64) -> IrregularitySpec {
+        IrregularitySpec {
+            vertical: Some(Psd::low_speed_vertical()),
+            lateral: Some(Psd::low_speed_lateral()),
+            band: LOW_SPEED_BAND,
+            stator: None,
+            ..IrregularitySpec::sml(seed)
+        }
+    }
+
+    fn validate(&self) -> Result<(), IrregularityError> {
+        check_band(self.band)?;
+        if self.terms == 0 {
+            return Err(IrregularityError::BadTerms(self.terms));
+        }
+        if !(self.grid_step.is_finite() && self.grid_step > 0.0) {
+            return Err(IrregularityError::BadParameter {
+                what: "grid step",
+                value: self.grid_step,
+                requirement: "positive (default 0.02 m)",
+            });
+        }
+        if let Some(v) = &self.vertical {
+            v.check_positive(self.band, "vertical")?;
+        }
+        if let Some(l) = &self.lateral {
+            l.check_positive(self.band, "lateral")?;
+        }
+        if let Some(st) = &self.stator {
+            if !(st.max.is_finite() && st.max >= 0.0) {
+                return Err(IrregularityError::BadParameter {
+                    what: "stator error maximum",
+                    value: st.max,
+                    requirement: "zero or positive, in metres (SML 0.001 m)",
+                });
+            }
+            if !(st.pitch.is_finite() && st.pitch > 0.0) {
+                return Err(IrregularityError::BadParameter {
+                    what: "stator segment length",
+                    value: st.pitch,
+                    requirement: "positive, in metres (SML pole pitch 0.258 m)",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Independent seed for stream `stream` of a master seed (SplitMix64 finaliser).
+pub fn derive_seed(master: u64, stream: u64) -> u64 {
+    let mut z = master
+        .wrapping_add(0x9E37_79B9_7F4A_7C15)
+        .wrapping_add(stream.wrapping_mul(0xD1B5_4A32_D192_ED03));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Irregularities of the four profiles at one arc length, m.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct IrregularityAt {
+    pub left_vertical: f64,
+    pub right_vertical: f64,
+    pub left_lateral: f64,
+    pub right_lateral: f64,
+}
+
+/// One row for CSV export.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IrregularityRow {
+    pub s: f64,
+    /// In the order of [`Profile::ALL`], m.
+    pub values: [f64; 4],
+}
+
+impl IrregularityRow {
+    pub const COLUMNS: [&'static str; 5] = [
+        "s [m]",
+        "left_vertical [m]",
+        "right_vertical [m]",
+        "left_lateral [m]",
+        "right_lateral [m]",
+    ];
+}
+
+/// A sampled irregularity field, cheap to evaluate anywhere.
+#[derive(Debug, Clone)]
+pub struct IrregularityField {
+    start: f64,
+    end: f64,
+    smooth: [Option<GridProfile>; 4],
+    stator: [Option<StatorOffsets>; 4],
+}
+
+impl IrregularityField {
+    /// Sample the field over `[start, end]` (m of route arc length).
+    pub fn build(
+        spec: &IrregularitySpec,
+        start: f64,
+        end: f64,
+    ) -> Result<IrregularityField, IrregularityError> {
+        spec.validate()?;
+        if !(start.is_finite() && end.is_finite() && end > start) {
+            return Err(IrregularityError::BadParameter {
+                what: "field end",
+                value: end,
+                requirement: "finite and greater than the start",
+            });
+        }
+        let mut smooth: [Option<GridProfile>; 4] = Default::default();
+        let mut stator: [Option<StatorOffsets>; 4] = Default::default();
+        for p in Profile::ALL {
+            let i = p.index() as u64;
+            let psd = if p.is_vertical() {
+                spec.vertical
+            } else {
+                spec.lateral
+            };
+            if let Some(psd) = psd {
+                let terms =
+                    SpectralTerms::new(&psd, spec.band, spec.terms, derive_seed(spec.seed, i));
+                smooth[p.index()] = Some(GridProfile::build(&terms, start, end, spec.grid_step)?);
+            }
+            if let Some(st) = spec.stator.filter(|st| p.is_vertical() || st.lateral) {
+                let seed = derive_seed(spec.seed, 4 + i);
+                stator[p.index()] = Some(StatorOffsets::new(&st, start, end, seed));
+            }
+        }
+        Ok(IrregularityField {
+            start,
+            end,
+            smooth,
+            stator,
+        })
+    }
+
+    /// Covered range [start, end], m.
+    pub fn range(&self) -> [f64; 2] {
+        [self.start, self.end]
+    }
+
+    /// Value (m) and slope d/ds (stator steps excluded) of one profile at `s`.
+    #[inline]
+    pub fn value_and_slope(&self, p: Profile, s: f64) -> (f64, f64) {
+        if !(s >= self.start && s <= self.end) {
+            return (0.0, 0.0);
+        }
+        let (mut v, d) = self.smooth[p.index()]
+            .as_ref()
+            .map_or((0.0, 0.0), |g| g.value_and_slope(s));
+        if let Some(st) = &self.stator[p.index()] {
+            v += st.at(s);
+        }
+        (v, d)
+    }
+
+    /// Value of one profile at `s`, m.
+    #[inline]
+    pub fn value(&self, p: Profile, s: f64) -> f64 {
+        self.value_and_slope(p, s).0
+    }
+
+    /// All four profiles at `s`.
+    pub fn at(&self, s: f64) -> IrregularityAt {
+        IrregularityAt {
+            left_vertical: self.value(Profile::LeftVertical, s),
+            right_vertical: self.value(Profile::RightVertical, s),
+            left_lateral: self.value(Profile::LeftLateral, s),
+            right_lateral: self.value(Profile::RightLateral, s),
+        }
+    }
+
+    /// Vertical and lateral irregularity of one rail at `s`, m.
+    pub fn rail(&self, side: Side, s: f64) -> (f64, f64) {
+        (
+            self.value(Profile::of(side, true), s),
+            self.value(Profile::of(side, false), s),
+        )
+    }
+
+    /// One profile at many positions (the solver's per-step query).
+    pub fn values_into(&self, p: Profile, s: &[f64], out: &mut [f64]) {
+        for (o, &x) in out.iter_mut().zip(s) {
+            *o = self.value(p, x);
+        }
+    }
+
+    /// Rows at `start, start + step, …, end` for CSV.
+    pub fn rows(&self, step: f64) -> Vec<IrregularityRow> {
+        if !(step > 0.0 && step.is_finite()) {
+            return Vec::new();
+        }
+        let n = ((self.end - self.start) / step + 1e-9).floor() as usize;
+        (0..=n)
+            .map(|i| {
+                let s = self.start + i as f64 * step;
+                let a = self.at(s);
+                IrregularityRow {
+                    s,
+                    values: [
+                        a.left_vertical,
+                        a.right_vertical,
+                        a.left_lateral,
+                        a.right_lateral,
+                    ],
+                }
+            })
+            .collect()
+    }
+}

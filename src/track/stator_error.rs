@@ -1,0 +1,65 @@
+//! Stator installation error: a random offset constant over each stator segment.
+
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+
+/// SML pole pitch, the stator segment length, m.
+pub const POLE_PITCH: f64 = 0.258;
+
+/// Uniform random offset in [0, `max`) m, constant over segments `[m·pitch, (m+1)·pitch)`
+/// of the arc length. The offset has a mean of `max/2` (as in the source: 0 … 1 mm).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StatorError {
+    /// Largest offset, m (SML: 0.001).
+    pub max: f64,
+    /// Segment length, m (SML: one pole pitch, 0.258).
+    pub pitch: f64,
+    /// Also add it to the lateral profiles (default: vertical only, where the stator
+    /// packs are).
+    pub lateral: bool,
+}
+
+impl Default for StatorError {
+    fn default() -> Self {
+        StatorError {
+            max: 0.001,
+            pitch: POLE_PITCH,
+            lateral: false,
+        }
+    }
+}
+
+/// Offsets of the segments covering [start, end], m.
+#[derive(Debug, Clone)]
+pub(crate) struct StatorOffsets {
+    pitch: f64,
+    first: i64,
+    offsets: Vec<f64>,
+}
+
+impl StatorOffsets {
+    pub fn new(spec: &StatorError, start: f64, end: f64, seed: u64) -> StatorOffsets {
+        let first = (start / spec.pitch).floor() as i64;
+        let last = (end / spec.pitch).floor() as i64;
+        let mut rng = Pcg64::seed_from_u64(seed);
+        let offsets = (first..=last)
+            .map(|_| spec.max * rng.random::<f64>())
+            .collect();
+        StatorOffsets {
+            pitch: spec.pitch,
+            first,
+            offsets,
+        }
+    }
+
+    /// Offset at `s` (0 outside the covered range), m.
+    #[inline]
+    pub fn at(&self, s: f64) -> f64 {
+        let m = (s / self.pitch).floor() as i64 - self.first;
+        if m < 0 {
+            return 0.0;
+        }
+        self.offsets.get(m as usize).copied().unwrap_or(0.0)
+    }
+}
