@@ -395,3 +395,30 @@ fn spec_round_trips_through_json() {
     let back: RouteSpec = serde_json::from_str(&json).unwrap();
     assert_eq!(spec, back);
 }
+
+/// SML presets: the transition case is 17 spans of 24.768 m after the approach, the
+/// circular case is on R = 3300 m with 12° throughout, the straight one is level.
+#[test]
+fn sml_presets_structure() {
+    let approach = 50.0;
+    let t = build(&sml_transition(approach));
+    assert!((t.length() - (approach + 17.0 * SML_SPAN)).abs() < 1e-9);
+    let b = t.section_bounds();
+    assert_eq!(
+        b.iter().map(|x| x.kind).collect::<Vec<_>>(),
+        ["straight", "transition", "circular"]
+    );
+    assert!((b[1].start - (approach + SML_SPAN)).abs() < 1e-9);
+    assert!((b[1].end - b[1].start - 371.52).abs() < 1e-9);
+    // Yaw at the end of the transition: L0/(2R).
+    assert!((t.yaw(b[1].end) - 371.52 / 6600.0).abs() < 1e-12);
+    let c = build(&sml_circular_default());
+    for s in [0.0, 100.0, c.length()] {
+        assert!((c.curvature(s) - 1.0 / 3300.0).abs() < 1e-15);
+        assert!((c.cant(s) - 12f64.to_radians()).abs() < 1e-12);
+    }
+    let st = build(&sml_straight_default());
+    assert!((st.length() - 10.0 * SML_SPAN).abs() < 1e-9);
+    assert!((st.centreline(100.0) - Vector3::new(100.0, 0.0, 0.0)).norm() < 1e-12);
+    assert!(((st.inner_rail(3.0) - st.outer_rail(3.0)).norm() - HG).abs() < 1e-12);
+}

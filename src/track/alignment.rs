@@ -24,7 +24,10 @@ impl Side {
 ///
 /// The centreline is the midpoint between the two rails. The track frame's columns are
 /// the tangent, the lateral axis (towards the left rail, in the canted track plane) and
-/// the track normal (up out of the track plane): `R = Rz(yaw) · Rx(cant)`.
+/// the track normal (up out of the track plane): `R = Rz(yaw) · Rx(cant)`. Here the
+/// `Rx` angle is the signed roll of the track (positive raises the left rail); a route's
+/// cant, positive raising the outer rail, is `−roll` on a left-hand curve (see
+/// [`super::route`]).
 pub trait Alignment: Send + Sync {
     /// Modelled length, m.
     fn length(&self) -> f64;

@@ -15,6 +15,8 @@ use serde::{Deserialize, Serialize};
 
 /// Default number of spectral terms.
 pub const DEFAULT_TERMS: usize = 2000;
+/// Longest field accepted, m (memory guard).
+pub const MAX_FIELD_LENGTH: f64 = 100_000.0;
 /// Default largest grid step of the precomputed profiles, m.
 pub const DEFAULT_GRID_STEP: f64 = 0.02;
 
@@ -210,6 +212,13 @@ impl IrregularityField {
                 requirement: "finite and greater than the start",
             });
         }
+        if end - start > MAX_FIELD_LENGTH {
+            return Err(IrregularityError::BadParameter {
+                what: "field length",
+                value: end - start,
+                requirement: "at most 100 km",
+            });
+        }
         let mut smooth: [Option<GridProfile>; 4] = Default::default();
         let mut stator: [Option<StatorOffsets>; 4] = Default::default();
         for p in Profile::ALL {
@@ -278,6 +287,15 @@ impl IrregularityField {
         (
             self.value(Profile::of(side, true), s),
             self.value(Profile::of(side, false), s),
+        )
+    }
+
+    /// (value, slope) of the vertical and lateral profiles of one rail at `s`: for gaps
+    /// and gap rates (rate = v·slope).
+    pub fn rail_with_slopes(&self, side: Side, s: f64) -> ((f64, f64), (f64, f64)) {
+        (
+            self.value_and_slope(Profile::of(side, true), s),
+            self.value_and_slope(Profile::of(side, false), s),
         )
     }
 

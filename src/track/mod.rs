@@ -1,7 +1,35 @@
-//! Track geometry, trajectory frames and guideway irregularities.
+//! Track geometry, trajectory frames and guideway irregularities (physics.md §4, §5).
 //!
-//! Conventions: global X along the initial tangent, Y to the left, Z up; arc length `s`
-//! in metres from the start of the route; angles in radians.
+//! Conventions: SI units; global X along the initial tangent, Y to the left, Z up; arc
+//! length `s` (m) along the plan projection of the centreline from the route start;
+//! angles in radians. Curvature `k > 0` (signed radius `R > 0`) curves **left**. Cant
+//! `> 0` raises the **outer** rail (the right rail on a left-hand curve); the lower rail
+//! stays level, the centreline is the rails' midpoint (raised by hg/2·sin φ). The track
+//! frame is `R = Rz(yaw)·Rx(roll)` (columns tangent, lateral-left, normal) with the
+//! signed roll `= −direction·cant` (+ raises the left rail). Irregularities are in
+//! metres, vertical positive up, lateral positive left; PSDs in mm²/(rad/m).
+//!
+//! Public API (what the session and the solver call):
+//! - Specs (serde data): [`RouteSpec`] = gauge + `Vec<`[`SectionSpec`]`>` with
+//!   `Straight{length}`, `Circular{length, radius, cant}`, `Transition{length, form, to}`
+//!   ([`TransitionForm`], [`CurveState`], [`Cant`] as angle or height difference);
+//!   chainable `RouteSpec::new(hg).straight(..).transition(..).circular(..)`.
+//!   [`CurveBetweenStraights`]`::route_spec()` builds transition-in, arc, transition-out.
+//!   SML presets in [`presets`] (`sml_straight`, `sml_circular_default`, `sml_transition`,
+//!   `sml_full_curve`, …).
+//! - [`Route::build`]`(&RouteSpec) -> Result<Route, RouteError>`; [`Route::point`]`(s)`
+//!   gives a [`TrackPoint`] (curvature and k′, yaw, roll and cant with two derivatives,
+//!   HD and derivatives, centreline with c′ and c″, rotation; methods `radius`, `rhd(v)`,
+//!   `balanced_cant(v, g)`, `cant_deficiency(v, g)`, `unbalanced_lateral_acceleration`,
+//!   `rail(side)`, `inner_rail`, `outer_rail`). `Route` implements [`Alignment`].
+//!   [`Route::sample`] gives [`RouteSample`] rows (with `COLUMNS`) for plots and CSV.
+//! - [`TrajectoryFrame::at`]`(&route, FrameOrigin, s, v, a)` / `along(.., s0, v0, a, t)`:
+//!   origin position/velocity/acceleration, rotation, Ω and Ω̇ in frame axes,
+//!   `acceleration_local`, `point_acceleration_local(ρ)`, `specific_force_local(ρ, g)`.
+//! - [`IrregularitySpec`] (per-plane [`Psd`], band, terms, seed, [`StatorError`], grid
+//!   step; presets `sml(seed)`, `low_speed(seed)`) → [`IrregularityField::build`]`(&spec,
+//!   start, end)`; query `value(Profile, s)`, `value_and_slope`, `at(s)`, `rail(side, s)`,
+//!   `rail_with_slopes`, `values_into` (many poles), `rows(step)` ([`IrregularityRow`]).
 pub mod alignment;
 pub mod curve_builder;
 pub mod error;

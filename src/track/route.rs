@@ -309,6 +309,16 @@ impl Route {
     pub fn radius(&self, s: f64) -> f64 {
         self.point(s).radius()
     }
+
+    /// Rail on the inside of the curve at `s` (level with positive cant).
+    pub fn inner_rail(&self, s: f64) -> Vector3<f64> {
+        self.point(s).inner_rail()
+    }
+
+    /// Rail on the outside of the curve at `s` (raised by HD with positive cant).
+    pub fn outer_rail(&self, s: f64) -> Vector3<f64> {
+        self.point(s).outer_rail()
+    }
 }
 
 impl Alignment for Route {

@@ -17,6 +17,8 @@ use std::f64::consts::PI;
 
 /// Largest FFT length accepted (memory guard).
 const MAX_FFT: usize = 1 << 24;
+/// Largest number of grid points of one profile (memory guard, 2²³ points = 128 MB).
+const MAX_GRID: i64 = 1 << 23;
 
 /// The terms of a spectral-representation sample: frequency Ω_k (rad/m), amplitude A_k
 /// (m) and phase φ_k (rad).
@@ -66,9 +68,10 @@ impl SpectralTerms {
 #[derive(Debug, Clone)]
 pub struct GridProfile {
     pub dx: f64,
+    inv_dx: f64,
     j0: i64,
-    values: Vec<f64>,
-    slopes: Vec<f64>,
+    /// (value, slope·dx) per grid point, interleaved for locality.
+    nodes: Vec<[f64; 2]>,
 }
 
 impl GridProfile {
@@ -93,6 +96,13 @@ impl GridProfile {
         let dx = 2.0 * PI / (m as f64 * terms.d_omega);
         let j0 = (start / dx).floor() as i64 - 1;
         let j1 = (end / dx).ceil() as i64 + 1;
+        if j1 - j0 + 1 > MAX_GRID {
+            return Err(IrregularityError::BadParameter {
+                what: "field length",
+                value: end - start,
+                requirement: "short enough for at most 2²³ grid points (about 130 km at 0.016 m); use a coarser grid step",
+            });
+        }
         let len = (j1 - j0 + 1) as usize;
         // Value: amplitudes A_k, phases φ_k; slope: amplitudes A_k Ω_k, phases φ_k + π/2.
         let slope_amp: Vec<f64> = (0..n)
@@ -101,23 +111,27 @@ impl GridProfile {
         let slope_phase: Vec<f64> = terms.phases.iter().map(|p| p + 0.5 * PI).collect();
         let values = line_sum(terms, &terms.amplitudes, &terms.phases, m, dx, j0, len);
         let slopes = line_sum(terms, &slope_amp, &slope_phase, m, dx, j0, len);
+        let nodes = values
+            .iter()
+            .zip(&slopes)
+            .map(|(v, d)| [*v, d * dx])
+            .collect();
         Ok(GridProfile {
             dx,
+            inv_dx: 1.0 / dx,
             j0,
-            values,
-            slopes,
+            nodes,
         })
     }
 
     /// Value and slope at `x` by cubic Hermite interpolation (clamped to the grid).
     #[inline]
     pub fn value_and_slope(&self, x: f64) -> (f64, f64) {
-        let u = x / self.dx - self.j0 as f64;
-        let last = self.values.len() - 2;
+        let u = x * self.inv_dx - self.j0 as f64;
+        let last = self.nodes.len() - 2;
         let i = (u.floor().max(0.0) as usize).min(last);
         let t = (u - i as f64).clamp(0.0, 1.0);
-        let (y0, y1) = (self.values[i], self.values[i + 1]);
-        let (m0, m1) = (self.slopes[i] * self.dx, self.slopes[i + 1] * self.dx);
+        let ([y0, m0], [y1, m1]) = (self.nodes[i], self.nodes[i + 1]);
         let t2 = t * t;
         let t3 = t2 * t;
         let value = (2.0 * t3 - 3.0 * t2 + 1.0) * y0
@@ -128,7 +142,7 @@ impl GridProfile {
             + (3.0 * t2 - 4.0 * t + 1.0) * m0
             + (-6.0 * t2 + 6.0 * t) * y1
             + (3.0 * t2 - 2.0 * t) * m1;
-        (value, dv / self.dx)
+        (value, dv * self.inv_dx)
     }
 
     /// Value at `x`.

@@ -33,7 +33,7 @@ impl Default for StatorError {
 /// Offsets of the segments covering [start, end], m.
 #[derive(Debug, Clone)]
 pub(crate) struct StatorOffsets {
-    pitch: f64,
+    inv_pitch: f64,
     first: i64,
     offsets: Vec<f64>,
 }
@@ -47,7 +47,7 @@ impl StatorOffsets {
             .map(|_| spec.max * rng.random::<f64>())
             .collect();
         StatorOffsets {
-            pitch: spec.pitch,
+            inv_pitch: 1.0 / spec.pitch,
             first,
             offsets,
         }
@@ -56,7 +56,7 @@ impl StatorOffsets {
     /// Offset at `s` (0 outside the covered range), m.
     #[inline]
     pub fn at(&self, s: f64) -> f64 {
-        let m = (s / self.pitch).floor() as i64 - self.first;
+        let m = (s * self.inv_pitch).floor() as i64 - self.first;
         if m < 0 {
             return 0.0;
         }
