@@ -422,3 +422,86 @@ fn sml_presets_structure() {
     assert!((st.centreline(100.0) - Vector3::new(100.0, 0.0, 0.0)).norm() < 1e-12);
     assert!(((st.inner_rail(3.0) - st.outer_rail(3.0)).norm() - HG).abs() < 1e-12);
 }
+
+/// Compound curve and exit: R = 3000 m, 10° → R = 1500 m, 14° → straight; the yaw gained
+/// on each transition is L·(k0 + k1)/2 for every form, the end states are reached.
+#[test]
+fn compound_curve_and_exit_transitions() {
+    for form in TransitionForm::ALL {
+        let route = build(
+            &RouteSpec::new(HG)
+                .circular(100.0, 3000.0, Cant::degrees(10.0))
+                .transition(200.0, form, CurveState::radius(1500.0, Cant::degrees(14.0)))
+                .circular(100.0, 1500.0, Cant::degrees(14.0))
+                .transition(300.0, form, CurveState::STRAIGHT)
+                .straight(50.0),
+        );
+        let (k1, k2) = (1.0 / 3000.0, 1.0 / 1500.0);
+        let yaw = [
+            100.0 * k1,
+            200.0 * (k1 + k2) / 2.0,
+            100.0 * k2,
+            300.0 * k2 / 2.0,
+        ];
+        let ends = [100.0, 300.0, 400.0, 700.0];
+        let mut total = 0.0;
+        for (y, e) in yaw.iter().zip(ends) {
+            total += y;
+            assert!(
+                (route.yaw(e) - total).abs() < 1e-12,
+                "{} at {e}",
+                form.name()
+            );
+        }
+        let p = route.point(300.0);
+        assert!((p.curvature - k2).abs() < 1e-15 && (p.cant - 14f64.to_radians()).abs() < 1e-12);
+        let q = route.point(720.0);
+        assert!(q.curvature == 0.0 && q.cant == 0.0 && q.centreline.z == 0.0);
+        assert_eq!(
+            q.inner_side(),
+            Side::Left,
+            "straight after a left curve keeps its side"
+        );
+    }
+}
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn form() -> impl Strategy<Value = TransitionForm> {
+        (0usize..5).prop_map(|i| TransitionForm::ALL[i])
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
+        /// Any transition between two random curve states: the lower rail is level, the
+        /// rails are hg apart, the rotation is orthonormal with det 1, and the route is
+        /// continuous at the joints.
+        #[test]
+        fn random_transitions_keep_invariants(
+            r0 in prop_oneof![-5000.0..-300.0f64, 300.0..5000.0f64],
+            r1 in prop_oneof![-5000.0..-300.0f64, 300.0..5000.0f64],
+            c0 in 0.0..15.0f64, c1 in 0.0..15.0f64,
+            l in 20.0..600.0f64, f in form(), u in 0.0..1.0f64,
+        ) {
+            let route = build(&RouteSpec::new(HG)
+                .circular(30.0, r0, Cant::degrees(c0))
+                .transition(l, f, CurveState::radius(r1, Cant::degrees(c1)))
+                .circular(30.0, r1, Cant::degrees(c1)));
+            let s = 30.0 + u * l;
+            let p = route.point(s);
+            let (left, right) = (p.rail(Side::Left), p.rail(Side::Right));
+            prop_assert!(left.z.min(right.z).abs() < 1e-12);
+            prop_assert!(((left - right).norm() - HG).abs() < 1e-12);
+            let rt = p.rotation.transpose() * p.rotation;
+            prop_assert!((rt - nalgebra::Matrix3::identity()).norm() < 1e-14);
+            prop_assert!((p.rotation.determinant() - 1.0).abs() < 1e-14);
+            for joint in [30.0, 30.0 + l] {
+                let (a, b) = (route.point(joint - 1e-9), route.point(joint + 1e-9));
+                prop_assert!((a.centreline - b.centreline).norm() < 1e-7);
+                prop_assert!((a.yaw - b.yaw).abs() < 1e-10);
+            }
+        }
+    }
+}

@@ -40,7 +40,7 @@ impl CurveBetweenStraights {
         self.transition_length + self.radius * self.deflection.abs()
     }
 
-    /// The route: [straight], transition in, arc, transition out, [straight].
+    /// The route: (straight), transition in, arc, transition out, (straight).
     pub fn route_spec(&self) -> Result<RouteSpec, RouteError> {
         self.validate()?;
         let signed_r = self.radius * self.deflection.signum();

@@ -8,6 +8,7 @@
 /// Longest Gauss–Legendre cell in a transition, m.
 pub const MAX_CELL: f64 = 5.0;
 
+#[allow(clippy::excessive_precision)]
 const GL_X: [f64; 6] = [
     -0.932_469_514_203_152_1,
     -0.661_209_386_466_264_5,
@@ -16,6 +17,7 @@ const GL_X: [f64; 6] = [
     0.661_209_386_466_264_5,
     0.932_469_514_203_152_1,
 ];
+#[allow(clippy::excessive_precision)]
 const GL_W: [f64; 6] = [
     0.171_324_492_379_170_4,
     0.360_761_573_048_138_6,
