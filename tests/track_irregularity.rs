@@ -299,3 +299,27 @@ fn rows_for_csv() {
     let (v, l) = f.rail(Side::Right, rows[3].s);
     assert_eq!((v, l), (at.right_vertical, at.right_lateral));
 }
+
+/// A narrow band far from zero ([20, 60] rad/m, 64 terms, above the default grid's
+/// interpolation range): the grid step is reduced automatically and the field still equals
+/// the direct sum (1e-3 × RMS).
+#[test]
+fn high_narrow_band_equals_direct_sum() {
+    let psd = Psd::PowerLaw { a: 1.0, n: 2.0 };
+    let band = [20.0, 60.0];
+    let mut spec = vertical_only(psd, 77);
+    spec.band = band;
+    spec.terms = 64;
+    let field = IrregularityField::build(&spec, 0.0, 50.0).unwrap();
+    let terms = SpectralTerms::new(&psd, band, 64, derive_seed(77, 0));
+    let rms = 1e-3 * psd.rms(band);
+    for i in 0..300 {
+        let s = 0.1663 * i as f64;
+        let v = field.value(Profile::LeftVertical, s);
+        assert!(
+            (v - terms.direct(s)).abs() < 1e-3 * rms,
+            "s={s}: {v} vs {}",
+            terms.direct(s)
+        );
+    }
+}

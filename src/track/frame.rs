@@ -6,6 +6,9 @@
 //! `Ω̇ = (φ̈, ψ̈ sin φ + ψ̇ φ̇ cos φ, ψ̈ cos φ − ψ̇ φ̇ sin φ)` with `ψ̈ = a k + v² k′`,
 //! `φ̈ = a φ′ + v² φ″`. The origin is the centreline point or a rail, `r_O = c(s) + R ρ`
 //! with ρ = (0, ±hg/2, 0); `r̈_O = a c′ + v² c″ + R(Ω̇ × ρ + Ω × (Ω × ρ))`.
+//! The frame has no pitch (as in the source) although the centreline climbs with the
+//! cant (slope HD′/2, ≤ 1.3·10⁻³ on the SML transition); the origin's velocity and
+//! acceleration include that climb exactly.
 //! On a reverse curve the inner rail changes side where the curvature changes sign, and
 //! an `InnerRail` frame jumps by the gauge there: use `Rail(side)` for such routes.
 

@@ -80,7 +80,9 @@ pub struct IrregularitySpec {
     pub terms: usize,
     pub seed: u64,
     pub stator: Option<StatorError>,
-    /// Largest grid step of the precomputed profiles, m (the actual step is 2π/(MΔΩ)).
+    /// Largest grid step of the precomputed profiles, m. The step used is 2π/(MΔΩ) for a
+    /// power of two M, at most `min(grid_step, 0.5/Ω2)` so that the cubic interpolation
+    /// stays accurate (≈ 2·10⁻⁴ relative at Ω2).
     pub grid_step: f64,
 }
 
@@ -171,7 +173,7 @@ pub struct IrregularityAt {
 }
 
 /// One row for CSV export.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct IrregularityRow {
     pub s: f64,
     /// In the order of [`Profile::ALL`], m.
@@ -231,7 +233,8 @@ impl IrregularityField {
             if let Some(psd) = psd {
                 let terms =
                     SpectralTerms::new(&psd, spec.band, spec.terms, derive_seed(spec.seed, i));
-                smooth[p.index()] = Some(GridProfile::build(&terms, start, end, spec.grid_step)?);
+                let step = spec.grid_step.min(0.5 / spec.band[1]);
+                smooth[p.index()] = Some(GridProfile::build(&terms, start, end, step)?);
             }
             if let Some(st) = spec.stator.filter(|st| p.is_vertical() || st.lateral) {
                 let seed = derive_seed(spec.seed, 4 + i);

@@ -127,7 +127,7 @@ impl TrackPoint {
 }
 
 /// Start and end of one section, for plots and tables.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SectionBounds {
     pub index: usize,
     pub kind: &'static str,

@@ -1,9 +1,10 @@
 //! Tables of route geometry over a range of arc length (for plots and CSV).
 
 use super::route::Route;
+use serde::Serialize;
 
 /// One row of a route table. Angles in rad, lengths in m.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RouteSample {
     pub s: f64,
     pub x: f64,
