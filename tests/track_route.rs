@@ -505,3 +505,35 @@ mod properties {
         }
     }
 }
+
+/// Curve builder variants: a right-hand curve turns by −Δψ and mirrors the left one in y;
+/// without transitions the route is approach, arc R·Δψ, exit.
+#[test]
+fn curve_builder_variants() {
+    let left = sml_full_curve_builder(50.0, 50.0);
+    let right = CurveBetweenStraights {
+        deflection: -left.deflection,
+        ..left
+    };
+    let (rl, rr) = (
+        build(&left.route_spec().unwrap()),
+        build(&right.route_spec().unwrap()),
+    );
+    for s in [10.0, 300.0, 700.0, 1300.0] {
+        let (a, b) = (rl.point(s), rr.point(s));
+        assert!((a.centreline.x - b.centreline.x).abs() < 1e-9);
+        assert!((a.centreline.y + b.centreline.y).abs() < 1e-9);
+        assert!((a.centreline.z - b.centreline.z).abs() < 1e-12 && (a.cant - b.cant).abs() < 1e-12);
+        assert_eq!(a.inner_side(), Side::Left);
+        assert_eq!(b.inner_side(), Side::Right);
+    }
+    assert!((rr.yaw(rr.length()) + 0.255).abs() < 1e-12);
+    let abrupt = CurveBetweenStraights {
+        transition_length: 0.0,
+        ..left
+    };
+    let spec = abrupt.route_spec().unwrap();
+    let kinds: Vec<_> = spec.sections.iter().map(SectionSpec::kind).collect();
+    assert_eq!(kinds, ["straight", "circular", "straight"]);
+    assert!((spec.sections[1].length() - 3300.0 * 0.255).abs() < 1e-9);
+}

@@ -334,6 +334,9 @@ impl Alignment for Route {
     fn gauge(&self) -> f64 {
         self.gauge
     }
+    fn rail(&self, side: Side, s: f64) -> Vector3<f64> {
+        self.point(s).rail(side)
+    }
 }
 
 fn check_length(index: usize, kind: &'static str, length: f64) -> Result<(), RouteError> {
