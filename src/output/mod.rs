@@ -6,4 +6,4 @@ pub mod format;
 pub mod plot;
 
 pub use atomic::write_atomic;
-pub use plot::{render_svg, Figure, Line, Mark, VLine};
+pub use plot::{render_panels, render_svg, Figure, Line, Mark, VLine};

@@ -127,6 +127,28 @@ fn finite_range(vals: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)
 
 /// Render a figure as an SVG document.
 pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
+    render_panels(std::slice::from_ref(fig), 1)
+}
+
+/// Render several figures as panels of one SVG, `columns` per row.
+pub fn render_panels(figs: &[Figure], columns: usize) -> Result<String, PlotError> {
+    let columns = columns.clamp(1, figs.len().max(1));
+    let rows = figs.len().div_ceil(columns).max(1);
+    let (w, h) = if figs.len() == 1 { (WIDTH, HEIGHT) } else { (WIDTH * columns as u32 * 3 / 4, HEIGHT * rows as u32 * 3 / 5) };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(be)?;
+        let areas = root.split_evenly((rows, columns));
+        for (fig, area) in figs.iter().zip(areas.iter()) {
+            panel(area, fig)?;
+        }
+        root.present().map_err(be)?;
+    }
+    Ok(svg)
+}
+
+fn panel(area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>, fig: &Figure) -> Result<(), PlotError> {
     let pts: Vec<Vec<(f64, f64)>> = fig.lines.iter().map(|l| decimate(&l.x, &l.y)).collect();
     if pts.iter().all(|p| p.is_empty()) {
         return Err(PlotError::Empty);
@@ -134,33 +156,16 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
     let xr = finite_range(pts.iter().flatten().map(|p| p.0), fig.log_x)
         .ok_or_else(|| PlotError::LogAxis(fig.x_label.clone()))?;
     let yr = finite_range(
-        pts.iter()
-            .flatten()
-            .map(|p| p.1)
-            .chain(fig.marks.iter().map(|m| m.y)),
+        pts.iter().flatten().map(|p| p.1).chain(fig.marks.iter().map(|m| m.y)),
         fig.log_y,
     )
     .ok_or_else(|| PlotError::LogAxis(fig.y_label.clone()))?;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
-        root.fill(&WHITE).map_err(be)?;
-        match (fig.log_x, fig.log_y) {
-            (false, false) => draw(&root, fig, &pts, xr.0..xr.1, yr.0..yr.1, yr)?,
-            (true, false) => draw(&root, fig, &pts, (xr.0..xr.1).log_scale(), yr.0..yr.1, yr)?,
-            (false, true) => draw(&root, fig, &pts, xr.0..xr.1, (yr.0..yr.1).log_scale(), yr)?,
-            (true, true) => draw(
-                &root,
-                fig,
-                &pts,
-                (xr.0..xr.1).log_scale(),
-                (yr.0..yr.1).log_scale(),
-                yr,
-            )?,
-        }
-        root.present().map_err(be)?;
+    match (fig.log_x, fig.log_y) {
+        (false, false) => draw(area, fig, &pts, xr.0..xr.1, yr.0..yr.1, yr),
+        (true, false) => draw(area, fig, &pts, (xr.0..xr.1).log_scale(), yr.0..yr.1, yr),
+        (false, true) => draw(area, fig, &pts, xr.0..xr.1, (yr.0..yr.1).log_scale(), yr),
+        (true, true) => draw(area, fig, &pts, (xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale(), yr),
     }
-    Ok(svg)
 }
 
 fn be(e: impl std::fmt::Display) -> PlotError {

@@ -2,6 +2,7 @@
 //! point, `execute`, shared by the REPL and batch replay. Every command is a
 //! transaction: if it fails, the session is left exactly as it was.
 
+pub mod build;
 pub mod commands;
 pub mod define;
 pub use crate::output::format;
