@@ -323,3 +323,33 @@ fn high_narrow_band_equals_direct_sum() {
         );
     }
 }
+
+/// `scale` multiplies the PSD part exactly and leaves the stator error alone.
+#[test]
+fn scale_multiplies_psd_part_only() {
+    let base = IrregularitySpec::sml(3);
+    let scaled = IrregularitySpec {
+        scale: 2.5,
+        ..base.clone()
+    };
+    let no_stator = |s: &IrregularitySpec| IrregularitySpec {
+        stator: None,
+        ..s.clone()
+    };
+    let (a, b) = (
+        IrregularityField::build(&no_stator(&base), 0.0, 50.0).unwrap(),
+        IrregularityField::build(&no_stator(&scaled), 0.0, 50.0).unwrap(),
+    );
+    let (c, d) = (
+        IrregularityField::build(&base, 0.0, 50.0).unwrap(),
+        IrregularityField::build(&scaled, 0.0, 50.0).unwrap(),
+    );
+    for i in 0..100 {
+        let s = 0.49 * i as f64;
+        for p in Profile::ALL {
+            let (va, vb) = (a.value(p, s), b.value(p, s));
+            assert!((vb - 2.5 * va).abs() < 1e-15);
+            assert!(((d.value(p, s) - vb) - (c.value(p, s) - va)).abs() < 1e-15);
+        }
+    }
+}

@@ -171,7 +171,7 @@ fn derivatives_match_central_differences() {
             )
             .transition(
                 400.0,
-                TransitionForm::HalfWaveCosine,
+                TransitionForm::HalfWaveSine,
                 CurveState::radius(-1500.0, Cant::degrees(8.0)),
             ),
     );

@@ -84,6 +84,13 @@ pub struct IrregularitySpec {
     /// power of two M, at most `min(grid_step, 0.5/Ω2)` so that the cubic interpolation
     /// stays accurate (≈ 2·10⁻⁴ relative at Ω2).
     pub grid_step: f64,
+    /// Amplitude factor on the PSD samples (S·scale²); the stator error has its own `max`.
+    #[serde(default = "unit_scale")]
+    pub scale: f64,
+}
+
+fn unit_scale() -> f64 {
+    1.0
 }
 
 impl IrregularitySpec {
@@ -98,6 +105,7 @@ impl IrregularitySpec {
             seed,
             stator: Some(StatorError::default()),
             grid_step: DEFAULT_GRID_STEP,
+            scale: 1.0,
         }
     }
 
@@ -125,6 +133,13 @@ impl IrregularitySpec {
                 what: "grid step",
                 value: self.grid_step,
                 requirement: "positive (default 0.02 m)",
+            });
+        }
+        if !(self.scale.is_finite() && self.scale >= 0.0) {
+            return Err(IrregularityError::BadParameter {
+                what: "scale",
+                value: self.scale,
+                requirement: "zero or positive (default 1)",
             });
         }
         if let Some(v) = &self.vertical {
@@ -231,8 +246,9 @@ impl IrregularityField {
                 spec.lateral
             };
             if let Some(psd) = psd {
-                let terms =
+                let mut terms =
                     SpectralTerms::new(&psd, spec.band, spec.terms, derive_seed(spec.seed, i));
+                terms.amplitudes.iter_mut().for_each(|a| *a *= spec.scale);
                 let step = spec.grid_step.min(0.5 / spec.band[1]);
                 smooth[p.index()] = Some(GridProfile::build(&terms, start, end, step)?);
             }

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 /// value as `start + (end − start)·f(ξ)`, `ξ = (s − s_start)/L0 ∈ [0, 1]`, `f(0) = 0`,
 /// `f(1) = 1`. Every form has `∫₀¹ f dξ = 1/2`, so a transition turns the track by
 /// `L0·(k_start + k_end)/2` whatever its form.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum TransitionForm {
     /// Linear curvature `f = ξ` (cubic parabola in plan; the clothoid).
     Clothoid,
@@ -15,9 +15,11 @@ pub enum TransitionForm {
     FifthOrder,
     /// `f = 10ξ³ − 15ξ⁴ + 6ξ⁵`.
     SeventhOrder,
-    /// Half-wave cosine `f = (1 − cos πξ)/2`.
-    HalfWaveCosine,
-    /// The SML sinusoid `f = ξ − sin(2πξ)/(2π)`.
+    /// Half-wave sinusoid ("cosine") `f = (1 − cos πξ)/2`.
+    #[serde(alias = "HalfWaveCosine")]
+    HalfWaveSine,
+    /// The SML sinusoid `f = ξ − sin(2πξ)/(2π)` (the default).
+    #[default]
     Sinusoid,
 }
 
@@ -30,7 +32,7 @@ impl TransitionForm {
         TransitionForm::Clothoid,
         TransitionForm::FifthOrder,
         TransitionForm::SeventhOrder,
-        TransitionForm::HalfWaveCosine,
+        TransitionForm::HalfWaveSine,
         TransitionForm::Sinusoid,
     ];
 
@@ -40,7 +42,7 @@ impl TransitionForm {
             TransitionForm::Clothoid => "clothoid",
             TransitionForm::FifthOrder => "fifth-order",
             TransitionForm::SeventhOrder => "seventh-order",
-            TransitionForm::HalfWaveCosine => "half-wave-cosine",
+            TransitionForm::HalfWaveSine => "half-wave-sine",
             TransitionForm::Sinusoid => "sinusoid",
         }
     }
@@ -51,7 +53,7 @@ impl TransitionForm {
             TransitionForm::Clothoid => x,
             TransitionForm::FifthOrder => x * x * (3.0 - 2.0 * x),
             TransitionForm::SeventhOrder => x * x * x * (10.0 + x * (-15.0 + 6.0 * x)),
-            TransitionForm::HalfWaveCosine => 0.5 * (1.0 - (PI * x).cos()),
+            TransitionForm::HalfWaveSine => 0.5 * (1.0 - (PI * x).cos()),
             TransitionForm::Sinusoid => x - (2.0 * PI * x).sin() / (2.0 * PI),
         }
     }
@@ -62,7 +64,7 @@ impl TransitionForm {
             TransitionForm::Clothoid => 1.0,
             TransitionForm::FifthOrder => 6.0 * x * (1.0 - x),
             TransitionForm::SeventhOrder => 30.0 * x * x * (1.0 - x) * (1.0 - x),
-            TransitionForm::HalfWaveCosine => 0.5 * PI * (PI * x).sin(),
+            TransitionForm::HalfWaveSine => 0.5 * PI * (PI * x).sin(),
             TransitionForm::Sinusoid => 1.0 - (2.0 * PI * x).cos(),
         }
     }
@@ -73,7 +75,7 @@ impl TransitionForm {
             TransitionForm::Clothoid => 0.0,
             TransitionForm::FifthOrder => 6.0 - 12.0 * x,
             TransitionForm::SeventhOrder => 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x),
-            TransitionForm::HalfWaveCosine => 0.5 * PI * PI * (PI * x).cos(),
+            TransitionForm::HalfWaveSine => 0.5 * PI * PI * (PI * x).cos(),
             TransitionForm::Sinusoid => 2.0 * PI * (2.0 * PI * x).sin(),
         }
     }
@@ -84,7 +86,7 @@ impl TransitionForm {
             TransitionForm::Clothoid => 0.5 * x * x,
             TransitionForm::FifthOrder => x * x * x * (1.0 - 0.5 * x),
             TransitionForm::SeventhOrder => x.powi(4) * (2.5 + x * (-3.0 + x)),
-            TransitionForm::HalfWaveCosine => 0.5 * x - (PI * x).sin() / (2.0 * PI),
+            TransitionForm::HalfWaveSine => 0.5 * x - (PI * x).sin() / (2.0 * PI),
             TransitionForm::Sinusoid => {
                 0.5 * x * x + ((2.0 * PI * x).cos() - 1.0) / (4.0 * PI * PI)
             }
