@@ -6,6 +6,7 @@ pub mod kinds;
 pub mod object;
 pub mod param;
 pub mod preset;
+pub mod route_object;
 pub mod schema;
 
 pub use kinds::spec;

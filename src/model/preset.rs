@@ -209,10 +209,73 @@ fn load_sml(model: &mut Model) -> Result<(), PresetError> {
     Ok(())
 }
 
+/// The SML model on a curved route: `sml`, then the route, the span count and 300 km/h.
+fn load_sml_curve(model: &mut Model, preset: &'static str) -> Result<(), PresetError> {
+    use crate::track::presets as tp;
+    load_sml(model)?;
+    let approach = SML_APPROACH;
+    let (route_name, spec, spans, why) = match preset {
+        "sml-circular" => (
+            "sml_circular",
+            tp::sml_circular_case(
+                2.0 * approach + 5.0 * tp::SML_SPAN,
+                tp::SML_RADIUS,
+                tp::sml_cant(),
+            ),
+            5,
+            "case study 2",
+        ),
+        "sml-transition" => (
+            "sml_transition",
+            tp::sml_transition(approach).circular(approach, tp::SML_RADIUS, tp::sml_cant()),
+            17,
+            "case study 3",
+        ),
+        _ => (
+            "sml_curve",
+            tp::sml_full_curve(approach, approach).map_err(|e| PresetError::Data(e.to_string()))?,
+            ((tp::SML_TRANSITION_LENGTH + tp::SML_RADIUS * tp::SML_DEFLECTION) / tp::SML_SPAN)
+                .ceil() as i64,
+            "case study 4",
+        ),
+    };
+    let route = super::route_object::object(route_name, &spec, preset, why);
+    model.objects.shift_remove("sml_straight");
+    model.objects.insert(route.name.clone(), route);
+    let mark = |o: &mut super::Object| o.origin = Some(preset.to_string());
+    for name in ["sml", "pd", "V", "I", "T", SOLVER] {
+        if let Some(o) = model.objects.get_mut(name) {
+            mark(o);
+            for p in o.params.values_mut() {
+                if let super::Provenance::Preset { preset: pr, .. } = &mut p.provenance {
+                    *pr = preset.to_string();
+                }
+            }
+        }
+    }
+    let tag = |v: ParamValue| Param::preset(v, preset, why);
+    let v = model.objects.get_mut("V").expect("sml defines V");
+    v.params.insert("spans".into(), tag(ParamValue::Int(spans)));
+    let t = model.objects.get_mut("T").expect("sml defines T");
+    t.params
+        .insert("speed".into(), tag(ParamValue::Number(300.0 / 3.6)));
+    let solver = model
+        .objects
+        .get_mut(SOLVER)
+        .expect("sml defines the solver");
+    solver
+        .params
+        .insert("route".into(), tag(ParamValue::Word(route_name.into())));
+    Ok(())
+}
+
 /// Load a preset into the model, replacing objects of the same names.
 pub fn load(model: &mut Model, name: &str) -> Result<(), PresetError> {
     match name {
         "sml" => load_sml(model)?,
+        "sml-circular" => load_sml_curve(model, "sml-circular")?,
+        "sml-transition" => load_sml_curve(model, "sml-transition")?,
+        "sml-curve" => load_sml_curve(model, "sml-curve")?,
         other => return Err(PresetError::Unknown(other.to_string())),
     }
     if !model.presets.iter().any(|p| p == name) {

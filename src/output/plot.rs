@@ -134,7 +134,11 @@ pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
 pub fn render_panels(figs: &[Figure], columns: usize) -> Result<String, PlotError> {
     let columns = columns.clamp(1, figs.len().max(1));
     let rows = figs.len().div_ceil(columns).max(1);
-    let (w, h) = if figs.len() == 1 { (WIDTH, HEIGHT) } else { (WIDTH * columns as u32 * 3 / 4, HEIGHT * rows as u32 * 3 / 5) };
+    let (w, h) = if figs.len() == 1 {
+        (WIDTH, HEIGHT)
+    } else {
+        (WIDTH * columns as u32 * 3 / 4, HEIGHT * rows as u32 * 3 / 5)
+    };
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
@@ -148,7 +152,10 @@ pub fn render_panels(figs: &[Figure], columns: usize) -> Result<String, PlotErro
     Ok(svg)
 }
 
-fn panel(area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>, fig: &Figure) -> Result<(), PlotError> {
+fn panel(
+    area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    fig: &Figure,
+) -> Result<(), PlotError> {
     let pts: Vec<Vec<(f64, f64)>> = fig.lines.iter().map(|l| decimate(&l.x, &l.y)).collect();
     if pts.iter().all(|p| p.is_empty()) {
         return Err(PlotError::Empty);
@@ -156,7 +163,10 @@ fn panel(area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>, fig: &Figur
     let xr = finite_range(pts.iter().flatten().map(|p| p.0), fig.log_x)
         .ok_or_else(|| PlotError::LogAxis(fig.x_label.clone()))?;
     let yr = finite_range(
-        pts.iter().flatten().map(|p| p.1).chain(fig.marks.iter().map(|m| m.y)),
+        pts.iter()
+            .flatten()
+            .map(|p| p.1)
+            .chain(fig.marks.iter().map(|m| m.y)),
         fig.log_y,
     )
     .ok_or_else(|| PlotError::LogAxis(fig.y_label.clone()))?;
@@ -164,7 +174,14 @@ fn panel(area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>, fig: &Figur
         (false, false) => draw(area, fig, &pts, xr.0..xr.1, yr.0..yr.1, yr),
         (true, false) => draw(area, fig, &pts, (xr.0..xr.1).log_scale(), yr.0..yr.1, yr),
         (false, true) => draw(area, fig, &pts, xr.0..xr.1, (yr.0..yr.1).log_scale(), yr),
-        (true, true) => draw(area, fig, &pts, (xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale(), yr),
+        (true, true) => draw(
+            area,
+            fig,
+            &pts,
+            (xr.0..xr.1).log_scale(),
+            (yr.0..yr.1).log_scale(),
+            yr,
+        ),
     }
 }
 

@@ -9,7 +9,15 @@ fn seven(o: &Object, key: &str) -> Result<Option<Psd>, CommandError> {
     match o.value(key) {
         Some(ParamValue::List(v)) => {
             let c: Vec<f64> = v.iter().filter_map(|x| x.as_f64()).collect();
-            Ok(Some(Psd::SevenParameter { a: c[0], b: c[1], c: c[2], d: c[3], e: c[4], f: c[5], g: c[6] }))
+            Ok(Some(Psd::SevenParameter {
+                a: c[0],
+                b: c[1],
+                c: c[2],
+                d: c[3],
+                e: c[4],
+                f: c[5],
+                g: c[6],
+            }))
         }
         _ => Ok(None),
     }
@@ -25,13 +33,28 @@ pub fn spec(o: &Object) -> Result<Option<IrregularitySpec>, CommandError> {
         "low-speed" => IrregularitySpec::low_speed(seed),
         "power-law" => {
             let a = need(o, &o.params, "a")?;
-            let p = Psd::PowerLaw { a, n: o.f64("n").unwrap_or(2.0) };
-            IrregularitySpec { vertical: Some(p), lateral: Some(p), ..IrregularitySpec::sml(seed) }
+            let p = Psd::PowerLaw {
+                a,
+                n: o.f64("n").unwrap_or(2.0),
+            };
+            IrregularitySpec {
+                vertical: Some(p),
+                lateral: Some(p),
+                ..IrregularitySpec::sml(seed)
+            }
         }
         "two-pole" => {
             let av = need(o, &o.params, "a")?;
-            let p = Psd::TwoPole { av, omega_c: o.f64("wc").unwrap_or(0.8246), omega_r: o.f64("wr").unwrap_or(0.0206) };
-            IrregularitySpec { vertical: Some(p), lateral: Some(p), ..IrregularitySpec::sml(seed) }
+            let p = Psd::TwoPole {
+                av,
+                omega_c: o.f64("wc").unwrap_or(0.8246),
+                omega_r: o.f64("wr").unwrap_or(0.0206),
+            };
+            IrregularitySpec {
+                vertical: Some(p),
+                lateral: Some(p),
+                ..IrregularitySpec::sml(seed)
+            }
         }
         _ => {
             let (v, l) = (seven(o, "vertical")?, seven(o, "lateral")?);
@@ -39,29 +62,77 @@ pub fn spec(o: &Object) -> Result<Option<IrregularitySpec>, CommandError> {
                 return Err(CommandError::new(format!("irregularity {} has psd=custom but no parameters", o.name))
                     .hint("give vertical=[A,B,C,D,E,F,G] and/or lateral=[…] (S in mm^2/(rad/m), Omega in rad/m)"));
             }
-            IrregularitySpec { vertical: v, lateral: l, ..IrregularitySpec::sml(seed) }
+            IrregularitySpec {
+                vertical: v,
+                lateral: l,
+                ..IrregularitySpec::sml(seed)
+            }
         }
     };
     if o.params.contains_key("seed") || psd == "custom" {
         spec.seed = seed;
     }
-    spec.terms = o.value("terms").and_then(|v| v.as_f64()).map_or(spec.terms, |t| t as usize);
-    let (lmin, lmax) = (o.f64("lmin").unwrap_or(0.258), o.f64("lmax").unwrap_or(150.0));
+    spec.terms = o
+        .value("terms")
+        .and_then(|v| v.as_f64())
+        .map_or(spec.terms, |t| t as usize);
+    let (lmin, lmax) = (
+        o.f64("lmin").unwrap_or(0.258),
+        o.f64("lmax").unwrap_or(150.0),
+    );
     if o.params.contains_key("lmin") || o.params.contains_key("lmax") {
         if lmin <= 0.0 || lmax <= lmin {
-            return Err(CommandError::new(format!("irregularity {}: need 0 < lmin < lmax", o.name)).hint("e.g. lmin=0.258 m lmax=150 m"));
+            return Err(CommandError::new(format!(
+                "irregularity {}: need 0 < lmin < lmax",
+                o.name
+            ))
+            .hint("e.g. lmin=0.258 m lmax=150 m"));
         }
-        spec.band = [2.0 * std::f64::consts::PI / lmax, 2.0 * std::f64::consts::PI / lmin];
+        spec.band = [
+            2.0 * std::f64::consts::PI / lmax,
+            2.0 * std::f64::consts::PI / lmin,
+        ];
     }
     let stator = o.f64("stator").unwrap_or(0.001);
-    spec.stator = if stator > 0.0 { Some(StatorError { max: stator, ..spec.stator.unwrap_or_default() }) } else { None };
+    spec.stator = if stator > 0.0 {
+        Some(StatorError {
+            max: stator,
+            ..spec.stator.unwrap_or_default()
+        })
+    } else {
+        None
+    };
     let scale = o.f64("scale").unwrap_or(1.0);
     if scale != 1.0 {
         let s2 = scale * scale;
         let scaled = |p: Psd| match p {
-            Psd::SevenParameter { a, b, c, d, e, f, g } => Psd::SevenParameter { a: a * s2, b, c, d, e, f, g },
+            Psd::SevenParameter {
+                a,
+                b,
+                c,
+                d,
+                e,
+                f,
+                g,
+            } => Psd::SevenParameter {
+                a: a * s2,
+                b,
+                c,
+                d,
+                e,
+                f,
+                g,
+            },
             Psd::PowerLaw { a, n } => Psd::PowerLaw { a: a * s2, n },
-            Psd::TwoPole { av, omega_c, omega_r } => Psd::TwoPole { av: av * s2, omega_c, omega_r },
+            Psd::TwoPole {
+                av,
+                omega_c,
+                omega_r,
+            } => Psd::TwoPole {
+                av: av * s2,
+                omega_c,
+                omega_r,
+            },
         };
         spec.vertical = spec.vertical.map(scaled);
         spec.lateral = spec.lateral.map(scaled);

@@ -9,9 +9,16 @@ use crate::lang::CommandError;
 use crate::model::Object;
 
 /// A required numeric key.
-pub(crate) fn need(o: &Object, params: &indexmap::IndexMap<String, crate::model::Param>, key: &str) -> Result<f64, CommandError> {
+pub(crate) fn need(
+    o: &Object,
+    params: &indexmap::IndexMap<String, crate::model::Param>,
+    key: &str,
+) -> Result<f64, CommandError> {
     params
         .get(key)
         .and_then(|p| p.value.as_f64())
-        .ok_or_else(|| CommandError::new(format!("{} {} needs '{key}'", o.kind, o.name)).hint(format!("set {} {key}=…", o.name)))
+        .ok_or_else(|| {
+            CommandError::new(format!("{} {} needs '{key}'", o.kind, o.name))
+                .hint(format!("set {} {key}=…", o.name))
+        })
 }

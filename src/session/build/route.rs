@@ -1,30 +1,11 @@
 //! Route objects ↔ track specs.
 
 use crate::lang::CommandError;
-use crate::model::{Object, Param, ParamValue, Section};
-use crate::track::{Cant, CurveBetweenStraights, CurveState, Route, RouteSpec, SectionSpec, TransitionForm};
+use crate::model::route_object::form;
+use crate::model::Object;
+use crate::model::Param;
+use crate::track::{Cant, CurveBetweenStraights, CurveState, Route, RouteSpec, SectionSpec};
 use indexmap::IndexMap;
-
-/// Language names of the transition forms.
-pub fn form(name: &str) -> TransitionForm {
-    match name {
-        "clothoid" => TransitionForm::Clothoid,
-        "fifth" => TransitionForm::FifthOrder,
-        "seventh" => TransitionForm::SeventhOrder,
-        "cosine" => TransitionForm::HalfWaveCosine,
-        _ => TransitionForm::Sinusoid,
-    }
-}
-
-pub fn form_name(f: TransitionForm) -> &'static str {
-    match f {
-        TransitionForm::Clothoid => "clothoid",
-        TransitionForm::FifthOrder => "fifth",
-        TransitionForm::SeventhOrder => "seventh",
-        TransitionForm::HalfWaveCosine => "cosine",
-        TransitionForm::Sinusoid => "sinusoid",
-    }
-}
 
 fn get(p: &IndexMap<String, Param>, k: &str) -> Option<f64> {
     p.get(k).and_then(|x| x.value.as_f64())
@@ -38,7 +19,11 @@ fn cant(p: &IndexMap<String, Param>) -> Cant {
 }
 
 fn section_err(o: &Object, i: usize, msg: String) -> CommandError {
-    CommandError::new(format!("route {} section {}: {msg}", o.name, i + 1)).hint(format!("show {0} lists its sections; set {0}[{1}] key=… changes one", o.name, i + 1))
+    CommandError::new(format!("route {} section {}: {msg}", o.name, i + 1)).hint(format!(
+        "show {0} lists its sections; set {0}[{1}] key=… changes one",
+        o.name,
+        i + 1
+    ))
 }
 
 /// The track spec of a route object.
@@ -53,33 +38,68 @@ pub fn spec(o: &Object) -> Result<RouteSpec, CommandError> {
             "circular" => {
                 let radius = get(p, "radius").unwrap_or(0.0);
                 if radius == 0.0 {
-                    return Err(section_err(o, i, "a circular section needs a non-zero radius".into()));
+                    return Err(section_err(
+                        o,
+                        i,
+                        "a circular section needs a non-zero radius".into(),
+                    ));
                 }
-                sections.push(SectionSpec::Circular { length, radius, cant: cant(p) });
+                sections.push(SectionSpec::Circular {
+                    length,
+                    radius,
+                    cant: cant(p),
+                });
             }
             "transition" => {
                 let radius = get(p, "radius").unwrap_or(0.0);
-                let to = if radius == 0.0 { CurveState { curvature: 0.0, cant: cant(p) } } else { CurveState::radius(radius, cant(p)) };
-                let f = form(p.get("form").and_then(|x| x.value.as_word()).unwrap_or("sinusoid"));
-                sections.push(SectionSpec::Transition { length, form: f, to });
+                let to = if radius == 0.0 {
+                    CurveState {
+                        curvature: 0.0,
+                        cant: cant(p),
+                    }
+                } else {
+                    CurveState::radius(radius, cant(p))
+                };
+                let f = form(
+                    p.get("form")
+                        .and_then(|x| x.value.as_word())
+                        .unwrap_or("sinusoid"),
+                );
+                sections.push(SectionSpec::Transition {
+                    length,
+                    form: f,
+                    to,
+                });
             }
             _ => {
-                let previous_straight = matches!(sections.last(), None | Some(SectionSpec::Straight { .. }))
-                    || matches!(sections.last(), Some(SectionSpec::Transition { to, .. }) if to.curvature == 0.0);
+                let previous_straight = matches!(
+                    sections.last(),
+                    None | Some(SectionSpec::Straight { .. })
+                ) || matches!(sections.last(), Some(SectionSpec::Transition { to, .. }) if to.curvature == 0.0);
                 if !previous_straight {
-                    return Err(section_err(o, i, "a curve section must start on straight track".into()));
+                    return Err(section_err(
+                        o,
+                        i,
+                        "a curve section must start on straight track".into(),
+                    ));
                 }
                 let c = CurveBetweenStraights {
                     deflection: get(p, "deflection").unwrap_or(0.0),
                     radius: get(p, "radius").unwrap_or(0.0),
                     transition_length: get(p, "transition").unwrap_or(0.0),
                     cant: Cant::Angle(get(p, "cant").unwrap_or(0.0)),
-                    form: form(p.get("form").and_then(|x| x.value.as_word()).unwrap_or("sinusoid")),
+                    form: form(
+                        p.get("form")
+                            .and_then(|x| x.value.as_word())
+                            .unwrap_or("sinusoid"),
+                    ),
                     approach: 0.0,
                     exit: 0.0,
                     gauge,
                 };
-                let sub = c.route_spec().map_err(|e| section_err(o, i, e.to_string()))?;
+                let sub = c
+                    .route_spec()
+                    .map_err(|e| section_err(o, i, e.to_string()))?;
                 sections.extend(sub.sections);
             }
         }
@@ -89,47 +109,8 @@ pub fn spec(o: &Object) -> Result<RouteSpec, CommandError> {
 
 /// Build the route of an object.
 pub fn build(o: &Object) -> Result<Route, CommandError> {
-    Route::build(&spec(o)?).map_err(|e| CommandError::new(format!("route {}: {e}", o.name)).hint(format!("show {} lists its sections", o.name)))
-}
-
-/// A route object from a track spec (for presets), every value tagged with `why`.
-pub fn object(name: &str, spec: &RouteSpec, preset: &str, why: &str) -> Object {
-    let mut o = Object::new(crate::model::Kind::Route, name);
-    o.origin = Some(preset.to_string());
-    let p = |v: f64| Param::preset(ParamValue::Number(v), preset, why);
-    o.params.insert("gauge".into(), p(spec.gauge));
-    let cant_param = |c: Cant, m: &mut IndexMap<String, Param>| match c {
-        Cant::Angle(a) => {
-            m.insert("cant".into(), p(a));
-        }
-        Cant::HeightDifference(h) => {
-            m.insert("hd".into(), p(h));
-        }
-    };
-    for s in &spec.sections {
-        let mut m = IndexMap::new();
-        let clause = match *s {
-            SectionSpec::Straight { length } => {
-                m.insert("length".into(), p(length));
-                "straight"
-            }
-            SectionSpec::Circular { length, radius, cant } => {
-                m.insert("length".into(), p(length));
-                m.insert("radius".into(), p(radius));
-                cant_param(cant, &mut m);
-                "circular"
-            }
-            SectionSpec::Transition { length, form, to } => {
-                m.insert("form".into(), Param::preset(ParamValue::Word(form_name(form).into()), preset, why));
-                m.insert("length".into(), p(length));
-                if to.curvature != 0.0 {
-                    m.insert("radius".into(), p(1.0 / to.curvature));
-                }
-                cant_param(to.cant, &mut m);
-                "transition"
-            }
-        };
-        o.sections.push(Section { clause: clause.into(), params: m });
-    }
-    o
+    Route::build(&spec(o)?).map_err(|e| {
+        CommandError::new(format!("route {}: {e}", o.name))
+            .hint(format!("show {} lists its sections", o.name))
+    })
 }

@@ -6,6 +6,7 @@ mod objects;
 mod plotting;
 mod query;
 mod signal;
+mod track;
 
 pub use args::Args;
 
@@ -100,7 +101,7 @@ pub static CORE: &[CommandSpec] = &[
     },
     CommandSpec {
         name: "plot",
-        synopsis: "plot CHANNEL … [to \"FILE.svg\"] [from T1] [to T2] [title=\"…\"]",
+        synopsis: "plot CHANNEL … [to \"FILE.svg\"] [from T1] [to T2] [title=\"…\"] | plot route R [speed=V] | plot irregularity I [length=L]",
         help: "Draw time histories of channels into an SVG file (default plots/CHANNEL.svg).",
         example: "plot S to \"plots/sine.svg\"",
         run: plotting::plot,
@@ -143,7 +144,7 @@ pub static CORE: &[CommandSpec] = &[
 ];
 
 /// Every command table.
-pub static GROUPS: &[&[CommandSpec]] = &[CORE];
+pub static GROUPS: &[&[CommandSpec]] = &[CORE, track::SPECS];
 
 /// Every command, in table order.
 pub fn all() -> impl Iterator<Item = &'static CommandSpec> {

@@ -46,15 +46,36 @@ pub fn plot(
     _line: &str,
     out: &mut Vec<OutLine>,
 ) -> Result<(), Fail> {
-    let args = Args::new(cmd, &["title"])?;
+    let args = Args::new(cmd, &["title", "speed", "length"])?;
     let tw = time_words(&args.values)?;
+    let path = tw.to_path.map(path_of).transpose()?;
+    match (tw.rest.first().and_then(|v| v.node.word()), tw.rest.get(1)) {
+        (Some("route"), Some(target)) => {
+            return Ok(super::track::plot_route(s, target, &args, path, out)?)
+        }
+        (Some("irregularity"), Some(target)) => {
+            return Ok(super::track::plot_irregularity(
+                s, target, &args, path, out,
+            )?)
+        }
+        _ => {}
+    }
+    if let Some((k, _)) = args.pairs.iter().find(|(k, _)| k.node != "title") {
+        return Err(CommandError::at(
+            k.span,
+            format!(
+                "'{}' is an option of 'plot route' and 'plot irregularity'",
+                k.node
+            ),
+        )
+        .into());
+    }
     if tw.rest.is_empty() {
         return Err(CommandError::at(args.end, "plot what?")
             .hint("e.g. plot S to \"plots/s.svg\"")
             .into());
     }
     let title = args.text("title")?;
-    let path = tw.to_path.map(path_of).transpose()?;
     if s.dry_run {
         return Ok(());
     }
