@@ -1,0 +1,517 @@
+//! Modal analysis: the lowest modes of K x = λ M x.
+//!
+//! faer has no generalised symmetric eigensolver, so: small models (n ≤ `DENSE_LIMIT`)
+//! use the dense Cholesky reduction L⁻¹ K L⁻ᵀ; larger ones a block shift-invert Krylov
+//! method — M-orthonormal basis of span{(K − σM)⁻¹ M}ʲ Q₀ with full reorthogonalisation,
+//! then Rayleigh–Ritz on (K, M). The block (spans + 3 vectors, up to 24) resolves the
+//! clusters of nearly equal span modes that a single-vector Lanczos finds too slowly.
+//! Every returned mode has its true residual ‖K x − λ M x‖ / ‖K x‖ checked.
+
+use super::error::ViaductError;
+use super::sparse::SymCsc;
+use super::structure::{side_index, Viaduct};
+use crate::track::Side;
+use nalgebra::{DMatrix, DVector};
+use std::f64::consts::PI;
+
+/// Models up to this many DOFs are solved densely.
+pub const DENSE_LIMIT: usize = 400;
+
+/// Which modes to compute.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ModeTarget {
+    /// The lowest `n` modes.
+    Count(usize),
+    /// Every mode up to this frequency, Hz.
+    Below(f64),
+}
+
+/// Mass-normalised modes (xᵀ M x = 1), sorted by frequency.
+#[derive(Debug, Clone)]
+pub struct Modes {
+    /// Number of reduced DOFs.
+    pub n: usize,
+    /// Circular frequencies, rad/s.
+    pub omega: Vec<f64>,
+    /// Shapes, column-major n × modes.
+    pub shapes: Vec<f64>,
+    /// Relative residual of each mode.
+    pub residuals: Vec<f64>,
+}
+
+impl Modes {
+    pub fn len(&self) -> usize {
+        self.omega.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.omega.is_empty()
+    }
+
+    /// Frequency of mode `i` (0-based), Hz.
+    pub fn frequency(&self, i: usize) -> f64 {
+        self.omega[i] / (2.0 * PI)
+    }
+
+    /// All frequencies, Hz.
+    pub fn frequencies(&self) -> Vec<f64> {
+        self.omega.iter().map(|w| w / (2.0 * PI)).collect()
+    }
+
+    /// Shape of mode `i` (reduced DOFs).
+    pub fn shape(&self, i: usize) -> &[f64] {
+        &self.shapes[i * self.n..(i + 1) * self.n]
+    }
+
+    /// Mode `i` sampled at every girder node of `span` (1-based): (arc s, [ux uy uz rx ry rz])
+    /// in the track frame.
+    pub fn girder_shape(
+        &self,
+        v: &Viaduct,
+        i: usize,
+        span: usize,
+    ) -> Result<Vec<(f64, [f64; 6])>, ViaductError> {
+        v.girder_midspan(span)?;
+        let x = self.shape(i);
+        Ok(v.girder_nodes[span - 1]
+            .iter()
+            .map(|&(s, node)| (s, std::array::from_fn(|d| v.dofs.node_value(x, node, d))))
+            .collect())
+    }
+
+    /// Mode `i` on the rail of `side` at arcs `s` (track frame [y, z]; zero off the spans).
+    pub fn rail_shape(&self, v: &Viaduct, i: usize, side: Side, s: &[f64]) -> Vec<[f64; 2]> {
+        let x = self.shape(i);
+        s.iter()
+            .map(|&si| {
+                v.rails[side_index(side)]
+                    .locate(si)
+                    .map_or([0.0; 2], |p| v.rail_value(side, p, x))
+            })
+            .collect()
+    }
+}
+
+impl Viaduct {
+    /// The modes asked for, with residuals checked.
+    pub fn modes(&self, target: ModeTarget) -> Result<Modes, ViaductError> {
+        let block = (self.spec.spans + 3).clamp(4, 24);
+        solve_modes(&self.k, &self.m, target, block)
+    }
+}
+
+/// Lowest modes of (K, M) for `target`; `block` is the Krylov block size.
+pub fn solve_modes(
+    k: &SymCsc,
+    m: &SymCsc,
+    target: ModeTarget,
+    block: usize,
+) -> Result<Modes, ViaductError> {
+    let n = k.n;
+    if let ModeTarget::Count(0) = target {
+        return Ok(Modes {
+            n,
+            omega: vec![],
+            shapes: vec![],
+            residuals: vec![],
+        });
+    }
+    if n <= DENSE_LIMIT {
+        let all = dense_modes(k, m)?;
+        return Ok(select(all, target));
+    }
+    krylov_modes(k, m, target, block.max(1))
+}
+
+/// Every mode of a small model (dense Cholesky reduction).
+pub fn dense_modes(k: &SymCsc, m: &SymCsc) -> Result<Modes, ViaductError> {
+    let n = k.n;
+    let kd = to_dense(k);
+    let md = to_dense(m);
+    let chol = md.cholesky().ok_or(ViaductError::NotPositiveDefinite {
+        what: "the mass matrix M",
+    })?;
+    let l = chol.l();
+    let linv_k = l
+        .solve_lower_triangular(&kd)
+        .ok_or(ViaductError::NotPositiveDefinite {
+            what: "the mass matrix M",
+        })?;
+    let a =
+        l.solve_lower_triangular(&linv_k.transpose())
+            .ok_or(ViaductError::NotPositiveDefinite {
+                what: "the mass matrix M",
+            })?;
+    let a = (&a + a.transpose()) * 0.5;
+    let eig = a.symmetric_eigen();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    let lt = l.transpose();
+    let mut shapes = Vec::with_capacity(n * n);
+    let mut omega = Vec::with_capacity(n);
+    for &i in &order {
+        let y = eig.eigenvectors.column(i).into_owned();
+        let x = lt
+            .solve_upper_triangular(&y)
+            .ok_or(ViaductError::NotPositiveDefinite {
+                what: "the mass matrix M",
+            })?;
+        omega.push(eig.eigenvalues[i].max(0.0).sqrt());
+        shapes.extend(x.iter());
+    }
+    let residuals = residuals(k, m, &omega, &shapes);
+    Ok(Modes {
+        n,
+        omega,
+        shapes,
+        residuals,
+    })
+}
+
+fn to_dense(a: &SymCsc) -> DMatrix<f64> {
+    let mut d = DMatrix::zeros(a.n, a.n);
+    for c in 0..a.n {
+        for p in a.col_ptr[c]..a.col_ptr[c + 1] {
+            d[(a.rows[p], c)] = a.vals[p];
+        }
+    }
+    d
+}
+
+fn residuals(k: &SymCsc, m: &SymCsc, omega: &[f64], shapes: &[f64]) -> Vec<f64> {
+    let n = k.n;
+    let mut kx = vec![0.0; n];
+    let mut mx = vec![0.0; n];
+    omega
+        .iter()
+        .enumerate()
+        .map(|(i, w)| {
+            let x = &shapes[i * n..(i + 1) * n];
+            k.mul_vec(x, &mut kx);
+            m.mul_vec(x, &mut mx);
+            let lam = w * w;
+            let r: f64 = kx.iter().zip(&mx).map(|(a, b)| (a - lam * b).powi(2)).sum();
+            let norm: f64 = kx.iter().map(|a| a * a).sum();
+            (r / norm.max(f64::MIN_POSITIVE)).sqrt()
+        })
+        .collect()
+}
+
+fn select(all: Modes, target: ModeTarget) -> Modes {
+    let count = match target {
+        ModeTarget::Count(c) => c.min(all.len()),
+        ModeTarget::Below(f) => all.omega.iter().take_while(|w| **w <= 2.0 * PI * f).count(),
+    };
+    Modes {
+        n: all.n,
+        omega: all.omega[..count].to_vec(),
+        shapes: all.shapes[..count * all.n].to_vec(),
+        residuals: all.residuals[..count].to_vec(),
+    }
+}
+
+/// Relative residual accepted for a converged mode.
+const TOLERANCE: f64 = 1e-7;
+
+/// Deterministic pseudo-random start vectors (splitmix64).
+fn start_block(n: usize, b: usize) -> DMatrix<f64> {
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    DMatrix::from_fn(n, b, |_, _| {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    })
+}
+
+fn krylov_modes(
+    k: &SymCsc,
+    m: &SymCsc,
+    target: ModeTarget,
+    b: usize,
+) -> Result<Modes, ViaductError> {
+    let n = k.n;
+    // A small negative shift keeps K − σM definite even for a nearly singular K.
+    let sigma = -1.0;
+    let shifted = SymCsc::combine(&[(k, 1.0), (m, -sigma)]);
+    let factor = shifted.cholesky("the shifted stiffness K − σM")?;
+    let wanted = match target {
+        ModeTarget::Count(c) => c.min(n),
+        ModeTarget::Below(_) => 2 * b,
+    };
+    let mut cap = (2 * wanted + 4 * b).min(n);
+    let mut basis = Basis::new(n, cap);
+    let mut w = start_block(n, b);
+    // Shift-invert Krylov needs about 2.5–3.5× the wanted count: do not check earlier.
+    let mut next_check = (wanted + 2 * b).max(5 * wanted / 2);
+    loop {
+        basis.append(k, m, &mut w);
+        let dim = basis.dim;
+        let full = dim >= n || basis.stalled;
+        if dim >= next_check || full || dim >= cap {
+            next_check = dim + b.max(dim / 4);
+            if let Some(modes) = basis.ritz(target, wanted, full)? {
+                return Ok(modes);
+            }
+            if dim >= cap {
+                if cap >= n || full {
+                    return Err(ViaductError::EigenNotConverged {
+                        requested: wanted,
+                        converged: 0,
+                        tolerance: TOLERANCE,
+                    });
+                }
+                cap = (cap * 2).min(n);
+                basis.grow(cap);
+            }
+        }
+        // Next block: (K − σM)⁻¹ M × last block.
+        let last = basis.last_block();
+        let mut next = basis.mq.columns(last.0, last.1).into_owned();
+        factor.solve_many_in_place(next.as_mut_slice(), last.1);
+        w = next;
+    }
+}
+
+/// M-orthonormal Krylov basis with its K and M images.
+struct Basis {
+    q: DMatrix<f64>,
+    mq: DMatrix<f64>,
+    kq: DMatrix<f64>,
+    kr: DMatrix<f64>,
+    dim: usize,
+    last: (usize, usize),
+    stalled: bool,
+}
+
+impl Basis {
+    fn new(n: usize, cap: usize) -> Self {
+        Self {
+            q: DMatrix::zeros(n, cap),
+            mq: DMatrix::zeros(n, cap),
+            kq: DMatrix::zeros(n, cap),
+            kr: DMatrix::zeros(cap, cap),
+            dim: 0,
+            last: (0, 0),
+            stalled: false,
+        }
+    }
+
+    fn grow(&mut self, cap: usize) {
+        let n = self.q.nrows();
+        for mat in [&mut self.q, &mut self.mq, &mut self.kq] {
+            let old = std::mem::replace(mat, DMatrix::zeros(0, 0));
+            *mat = old.resize(n, cap, 0.0);
+        }
+    }
+
+    fn last_block(&self) -> (usize, usize) {
+        self.last
+    }
+
+    /// M-orthogonalise the block against the basis (block Gram–Schmidt, twice) and
+    /// itself (modified Gram–Schmidt, with deflation), then append it and extend the
+    /// projected stiffness Qᵀ K Q.
+    fn append(&mut self, k: &SymCsc, m: &SymCsc, w: &mut DMatrix<f64>) {
+        let n = w.nrows();
+        let start = self.dim;
+        let norms0: Vec<f64> = (0..w.ncols())
+            .map(|j| {
+                let v = w.column(j).into_owned();
+                let mut mv = DVector::zeros(n);
+                m.mul_vec(v.as_slice(), mv.as_mut_slice());
+                v.dot(&mv).max(0.0).sqrt()
+            })
+            .collect();
+        for _ in 0..2 {
+            if self.dim > 0 {
+                let d = self.dim;
+                let c = gemm_tn(&self.mq.as_slice()[..n * d], w.as_slice(), n);
+                gemm_sub(
+                    w.as_mut_slice(),
+                    &self.q.as_slice()[..n * d],
+                    c.as_slice(),
+                    n,
+                );
+            }
+        }
+        let mut mw = DVector::zeros(n);
+        for j in 0..w.ncols() {
+            if self.dim >= self.q.ncols() {
+                break;
+            }
+            let mut v = w.column(j).into_owned();
+            for _ in 0..2 {
+                for i in start..self.dim {
+                    let c = self.mq.column(i).dot(&v);
+                    v.axpy(-c, &self.q.column(i), 1.0);
+                }
+            }
+            m.mul_vec(v.as_slice(), mw.as_mut_slice());
+            let norm = v.dot(&mw).max(0.0).sqrt();
+            if !(norm > 1e-10 * norms0[j]) || norms0[j] == 0.0 {
+                continue; // deflated: already in the basis
+            }
+            v /= norm;
+            mw /= norm;
+            let d = self.dim;
+            self.q.set_column(d, &v);
+            self.mq.set_column(d, &mw);
+            let mut kv = DVector::zeros(n);
+            k.mul_vec(v.as_slice(), kv.as_mut_slice());
+            self.kq.set_column(d, &kv);
+            self.dim += 1;
+        }
+        self.stalled = self.dim == start;
+        self.last = (start, self.dim - start);
+        // Projected stiffness: new columns against the whole basis.
+        let e = self.dim;
+        if self.kr.nrows() < self.q.ncols() {
+            let cap = self.q.ncols();
+            let old = std::mem::replace(&mut self.kr, DMatrix::zeros(0, 0));
+            self.kr = old.resize(cap, cap, 0.0);
+        }
+        if e > start {
+            let block = gemm_tn(
+                &self.q.as_slice()[..n * e],
+                &self.kq.as_slice()[n * start..n * e],
+                n,
+            );
+            for c in 0..(e - start) {
+                for r in 0..e {
+                    self.kr[(r, start + c)] = block[(r, c)];
+                    self.kr[(start + c, r)] = block[(r, c)];
+                }
+            }
+        }
+    }
+
+    /// Rayleigh–Ritz; `Some` when the target is met with converged residuals.
+    fn ritz(
+        &self,
+        target: ModeTarget,
+        wanted: usize,
+        full: bool,
+    ) -> Result<Option<Modes>, ViaductError> {
+        let d = self.dim;
+        let n = self.q.nrows();
+        let kr = self.kr.view((0, 0), (d, d)).into_owned();
+        let kr = (&kr + kr.transpose()) * 0.5;
+        let eig = kr.symmetric_eigen();
+        let mut order: Vec<usize> = (0..d).collect();
+        order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+        // Candidates: the wanted count, or everything below the limit plus one.
+        let take = match target {
+            ModeTarget::Count(c) => c.min(d),
+            ModeTarget::Below(f) => {
+                let below = order
+                    .iter()
+                    .take_while(|&&i| eig.eigenvalues[i].max(0.0).sqrt() <= 2.0 * PI * f)
+                    .count();
+                if below == d && !full {
+                    return Ok(None);
+                }
+                (below + 1).min(d)
+            }
+        };
+        let y = DMatrix::from_fn(d, take, |r, c| eig.eigenvectors[(r, order[c])]);
+        let kx = gemm_nn(&self.kq.as_slice()[..n * d], y.as_slice(), n, take);
+        let mx = gemm_nn(&self.mq.as_slice()[..n * d], y.as_slice(), n, take);
+        let mut omega = Vec::with_capacity(take);
+        let mut res = Vec::with_capacity(take);
+        for c in 0..take {
+            let lam = eig.eigenvalues[order[c]];
+            let r = (kx.column(c) - mx.column(c) * lam).norm()
+                / kx.column(c).norm().max(f64::MIN_POSITIVE);
+            if r > TOLERANCE && !full {
+                return Ok(None);
+            }
+            omega.push(lam.max(0.0).sqrt());
+            res.push(r);
+        }
+        if let ModeTarget::Count(c) = target {
+            if take < c.min(n) && !full {
+                return Ok(None);
+            }
+        }
+        let keep = match target {
+            ModeTarget::Count(_) => take,
+            ModeTarget::Below(f) => omega.iter().take_while(|w| **w <= 2.0 * PI * f).count(),
+        };
+        let _ = wanted;
+        let x = gemm_nn(
+            &self.q.as_slice()[..n * d],
+            &y.as_slice()[..d * keep],
+            n,
+            keep,
+        );
+        let mut shapes = Vec::with_capacity(n * keep);
+        for c in 0..keep {
+            let scale = x.column(c).dot(&mx.column(c)).max(f64::MIN_POSITIVE).sqrt();
+            shapes.extend(x.column(c).iter().map(|v| v / scale));
+        }
+        omega.truncate(keep);
+        res.truncate(keep);
+        Ok(Some(Modes {
+            n,
+            omega,
+            shapes,
+            residuals: res,
+        }))
+    }
+}
+
+/// aᵀ b for column-major a (n × p) and b (n × q), through faer's gemm.
+fn gemm_tn(a: &[f64], b: &[f64], n: usize) -> DMatrix<f64> {
+    let (p, q) = (a.len() / n, b.len() / n);
+    let mut c = DMatrix::zeros(p, q);
+    let ar = faer::MatRef::from_column_major_slice(a, n, p);
+    let br = faer::MatRef::from_column_major_slice(b, n, q);
+    let cm = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), p, q);
+    faer::linalg::matmul::matmul(
+        cm,
+        faer::Accum::Replace,
+        ar.transpose(),
+        br,
+        1.0,
+        faer::get_global_parallelism(),
+    );
+    c
+}
+
+/// a y for column-major a (n × d) and y (d × q).
+fn gemm_nn(a: &[f64], y: &[f64], n: usize, q: usize) -> DMatrix<f64> {
+    let d = a.len() / n;
+    let mut c = DMatrix::zeros(n, q);
+    let ar = faer::MatRef::from_column_major_slice(a, n, d);
+    let yr = faer::MatRef::from_column_major_slice(y, d, q);
+    let cm = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), n, q);
+    faer::linalg::matmul::matmul(
+        cm,
+        faer::Accum::Replace,
+        ar,
+        yr,
+        1.0,
+        faer::get_global_parallelism(),
+    );
+    c
+}
+
+/// w −= a c for column-major w (n × q), a (n × p), c (p × q).
+fn gemm_sub(w: &mut [f64], a: &[f64], c: &[f64], n: usize) {
+    let p = a.len() / n;
+    let q = w.len() / n;
+    let ar = faer::MatRef::from_column_major_slice(a, n, p);
+    let cr = faer::MatRef::from_column_major_slice(c, p, q);
+    let wm = faer::MatMut::from_column_major_slice_mut(w, n, q);
+    faer::linalg::matmul::matmul(
+        wm,
+        faer::Accum::Add,
+        ar,
+        cr,
+        -1.0,
+        faer::get_global_parallelism(),
+    );
+}

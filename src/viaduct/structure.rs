@@ -1,0 +1,132 @@
+//! The assembled viaduct: nodes, members, springs, sparse M, K, C, rail lines and the
+//! bookkeeping to find points (girder midspan, pier top, rail point at arc s).
+
+use super::dofs::DofMap;
+use super::error::ViaductError;
+use super::frame_element::FrameElement;
+use super::rail_map::{RailLine, RailLoad, RailPoint, ROW_DOFS};
+use super::sparse::SymCsc;
+use super::spec::ViaductSpec;
+use super::spring::SpringDamper;
+use crate::track::Side;
+
+/// A built viaduct (see [`Viaduct::build`]). Spans and piers are numbered from 1.
+#[derive(Debug, Clone)]
+pub struct Viaduct {
+    pub spec: ViaductSpec,
+    pub dofs: DofMap,
+    pub elements: Vec<FrameElement>,
+    pub springs: Vec<SpringDamper>,
+    /// Stiffness, mass and total damping (α M + β K + bearing dashpots), reduced DOFs.
+    pub k: SymCsc,
+    pub m: SymCsc,
+    pub c: SymCsc,
+    /// Dashpots of the bearings alone.
+    pub c_springs: SymCsc,
+    /// Rayleigh coefficients (1/s, s).
+    pub alpha: f64,
+    pub beta: f64,
+    /// Rail lines, `[left, right]`.
+    pub rails: [RailLine; 2],
+    /// Per span: (arc length, node) of every girder node, sorted.
+    pub girder_nodes: Vec<Vec<(f64, usize)>>,
+    /// Per span: the girder node at midspan.
+    pub girder_mid: Vec<usize>,
+    /// Per support line (spans + 1, when piers exist): the pier-top node.
+    pub pier_tops: Vec<usize>,
+    /// Self-weight nodal loads (reduced DOFs), N.
+    pub weight: Vec<f64>,
+}
+
+/// Index of a side in `[left, right]` arrays.
+pub fn side_index(side: Side) -> usize {
+    match side {
+        Side::Left => 0,
+        Side::Right => 1,
+    }
+}
+
+impl Viaduct {
+    /// Number of reduced unknowns.
+    pub fn n_dofs(&self) -> usize {
+        self.dofs.n_free()
+    }
+
+    /// Girder node at midspan of `span` (1-based).
+    pub fn girder_midspan(&self, span: usize) -> Result<usize, ViaductError> {
+        checked(span, self.girder_mid.len(), "span").map(|i| self.girder_mid[i])
+    }
+
+    /// Pier-top node of support line `pier` (1-based, spans + 1 of them).
+    pub fn pier_top(&self, pier: usize) -> Result<usize, ViaductError> {
+        checked(pier, self.pier_tops.len(), "pier").map(|i| self.pier_tops[i])
+    }
+
+    /// Locate the rail point of `side` at arc `s` (`None` off the modelled spans).
+    pub fn locate(&self, side: Side, s: f64) -> Option<RailPoint> {
+        self.rails[side_index(side)].locate(s)
+    }
+
+    /// Expansion rows of the 6 DOFs of a node (in the node frame).
+    pub fn node_rows(&self, node: usize) -> [Vec<(usize, f64)>; 6] {
+        std::array::from_fn(|d| self.dofs.expansion(node, d).to_vec())
+    }
+
+    /// Add the consistent nodal loads of `loads` to the reduced force vector `f`.
+    pub fn add_loads(&self, loads: &[RailLoad], f: &mut [f64]) {
+        for l in loads {
+            let line = &self.rails[side_index(l.side)];
+            if let Some(p) = line.locate(l.s) {
+                let c = &line.carriers[p.carrier];
+                let (cy, cz) = c.coefficients(p.xi);
+                for k in 0..ROW_DOFS.len() {
+                    let g = cy[k] * l.fy + cz[k] * l.fz;
+                    if g != 0.0 {
+                        for &(i, w) in &c.rows[k] {
+                            f[i] += w * g;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Track-frame rail displacement [y, z] at a located point for the reduced vector `x`.
+    pub fn rail_value(&self, side: Side, p: RailPoint, x: &[f64]) -> [f64; 2] {
+        let c = &self.rails[side_index(side)].carriers[p.carrier];
+        let (cy, cz) = c.coefficients(p.xi);
+        let mut out = [0.0; 2];
+        for k in 0..ROW_DOFS.len() {
+            let d: f64 = c.rows[k].iter().map(|&(i, w)| w * x[i]).sum();
+            out[0] += cy[k] * d;
+            out[1] += cz[k] * d;
+        }
+        out
+    }
+
+    /// Static response K u = f (reduced DOFs) to rail loads, with the self-weight if asked.
+    pub fn static_response(
+        &self,
+        loads: &[RailLoad],
+        self_weight: bool,
+    ) -> Result<Vec<f64>, ViaductError> {
+        let mut f = if self_weight {
+            self.weight.clone()
+        } else {
+            vec![0.0; self.n_dofs()]
+        };
+        self.add_loads(loads, &mut f);
+        self.k
+            .cholesky("the stiffness matrix K")?
+            .solve_in_place(&mut f);
+        Ok(f)
+    }
+}
+
+fn checked(index: usize, count: usize, what: &'static str) -> Result<usize, ViaductError> {
+    if index >= 1 && index <= count {
+        Ok(index - 1)
+    } else {
+        Err(ViaductError::NoSuchPoint { what, index, count })
+    }
+}
