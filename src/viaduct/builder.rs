@@ -6,7 +6,7 @@
 
 use super::dofs::{DofMap, DofRule};
 use super::error::ViaductError;
-use super::frame_element::{FrameElement, Member};
+use super::frame_element::{local_dof_rows, FrameElement, Member};
 use super::rail_map::{Carrier, RailLine, ROW_DOFS};
 use super::section::{BeamSection, GRAVITY};
 use super::sparse::{SymCsc, TripletBuilder};
@@ -344,19 +344,8 @@ impl Build<'_> {
             RailSpec::None => (e2.dot(&offset), e3.dot(&offset)),
             RailSpec::Units(_) => (0.0, 0.0),
         };
-        let rows = std::array::from_fn(|k| {
-            let d = ROW_DOFS[k];
-            let (blk, row) = (d / 3, d % 3);
-            let node = e.nodes[blk / 2];
-            let b = e.blocks[blk / 2];
-            let mut acc: Vec<(usize, f64)> = Vec::new();
-            for j in 0..3 {
-                for &(i, w) in self.map.expansion(node, 3 * (blk % 2) + j) {
-                    acc.push((i, b[(row, j)] * w));
-                }
-            }
-            merge(acc)
-        });
+        let all = local_dof_rows(&self.map, e);
+        let rows = std::array::from_fn(|k| all[ROW_DOFS[k]].clone());
         Carrier {
             s0,
             s1,
@@ -426,18 +415,4 @@ impl Build<'_> {
             weight,
         })
     }
-}
-
-/// Sum entries with the same index.
-fn merge(mut v: Vec<(usize, f64)>) -> Vec<(usize, f64)> {
-    v.sort_by_key(|p| p.0);
-    let mut out: Vec<(usize, f64)> = Vec::with_capacity(v.len());
-    for (i, w) in v {
-        match out.last_mut() {
-            Some(last) if last.0 == i => last.1 += w,
-            _ => out.push((i, w)),
-        }
-    }
-    out.retain(|p| p.1 != 0.0);
-    out
 }

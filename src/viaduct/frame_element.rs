@@ -117,3 +117,33 @@ impl FrameElement {
         out
     }
 }
+
+/// For each of the 12 element-local DOFs, its expansion over the reduced unknowns.
+pub fn local_dof_rows(map: &DofMap, e: &FrameElement) -> [Vec<(usize, f64)>; 12] {
+    std::array::from_fn(|d| {
+        let (blk, row) = (d / 3, d % 3);
+        let node = e.nodes[blk / 2];
+        let b = e.blocks[blk / 2];
+        let mut acc: Vec<(usize, f64)> = Vec::new();
+        for j in 0..3 {
+            for &(i, w) in map.expansion(node, 3 * (blk % 2) + j) {
+                acc.push((i, b[(row, j)] * w));
+            }
+        }
+        merge(acc)
+    })
+}
+
+/// Sum entries with the same index and drop zeros.
+pub fn merge(mut v: Vec<(usize, f64)>) -> Vec<(usize, f64)> {
+    v.sort_by_key(|p| p.0);
+    let mut out: Vec<(usize, f64)> = Vec::with_capacity(v.len());
+    for (i, w) in v {
+        match out.last_mut() {
+            Some(last) if last.0 == i => last.1 += w,
+            _ => out.push((i, w)),
+        }
+    }
+    out.retain(|p| p.1 != 0.0);
+    out
+}

@@ -10,11 +10,15 @@ pub mod dofs;
 pub mod error;
 pub mod frame_element;
 pub mod modal;
+pub mod modal_stepper;
+pub mod newmark_direct;
+pub mod probe;
 pub mod rail_map;
 pub mod section;
 pub mod sparse;
 pub mod spec;
 pub mod spring;
+pub mod stepper;
 pub mod structure;
 pub mod timoshenko;
 

@@ -1,0 +1,328 @@
+//! Modal superposition: the modes up to a cut-off, each integrated exactly like a
+//! single-DOF Newmark (average acceleration) oscillator, plus an optional static
+//! correction for the truncated modes: u = Φ q + (K⁻¹ F − Φ Ω⁻² Φᵀ F).
+//!
+//! Loads map to modal forces through precomputed per-carrier modal rows (10 element DOFs ×
+//! modes), so a pole costs ~20 × modes multiply-adds; rail motion comes back the same way.
+//! Damping per mode: Rayleigh ζ = α/2ω + βω/2 plus the diagonal of Φᵀ C_bearings Φ (the
+//! off-diagonal coupling of the bearing dashpots is dropped — they are tiny).
+//! The static correction needs one sparse K solve per trial; its velocity and acceleration
+//! are backward differences (they do not ring when a load enters a span).
+
+use super::damping::rayleigh_ratio;
+use super::error::ViaductError;
+use super::modal::{ModeTarget, Modes};
+use super::probe::{ProbeRows, ProbeState};
+use super::rail_map::{RailLoad, RailState, ROW_DOFS};
+use super::sparse::Factor;
+use super::stepper::{Newmark, StepOptions, Stepper};
+use super::structure::{side_index, Viaduct};
+use crate::track::Side;
+use std::sync::Arc;
+
+const NR: usize = ROW_DOFS.len();
+
+/// Options of the modal integrator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModalOptions {
+    pub step: StepOptions,
+    /// Which modes to keep (e.g. `ModeTarget::Below(600.0)`).
+    pub cutoff: ModeTarget,
+    /// Add the static response of the truncated modes.
+    pub static_correction: bool,
+}
+
+#[derive(Debug, Clone)]
+struct ModalState {
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    /// Static correction (reduced DOFs) and its rates, when enabled.
+    corr: Option<[Vec<f64>; 3]>,
+}
+
+/// The modal integrator.
+#[derive(Debug, Clone)]
+pub struct ModalStepper {
+    viaduct: Arc<Viaduct>,
+    modes: Modes,
+    nm: Newmark,
+    /// 2ζω per mode.
+    damping: Vec<f64>,
+    /// Effective stiffness per mode.
+    keff: Vec<f64>,
+    /// Per side: carriers × [`ROW_DOFS`] × modes.
+    rows: [Vec<f64>; 2],
+    k_factor: Option<Factor>,
+    committed: ModalState,
+    trial: ModalState,
+    static_u: Option<Vec<f64>>,
+    force: Vec<f64>,
+    time: f64,
+}
+
+impl ModalStepper {
+    /// Compute the modes for `options.cutoff` and set up the integrator.
+    pub fn new(viaduct: Arc<Viaduct>, options: ModalOptions) -> Result<Self, ViaductError> {
+        let modes = viaduct.modes(options.cutoff)?;
+        Self::with_modes(viaduct, modes, options)
+    }
+
+    /// Set up with modes already computed (they must belong to `viaduct`).
+    pub fn with_modes(
+        viaduct: Arc<Viaduct>,
+        modes: Modes,
+        options: ModalOptions,
+    ) -> Result<Self, ViaductError> {
+        options.step.validate()?;
+        let nmodes = modes.len();
+        let nm = Newmark::new(options.step.dt);
+        let damping: Vec<f64> = (0..nmodes)
+            .map(|i| {
+                let w = modes.omega[i];
+                let phi = modes.shape(i);
+                2.0 * w * rayleigh_ratio(viaduct.alpha, viaduct.beta, w)
+                    + viaduct.c_springs.quad(phi, phi)
+            })
+            .collect();
+        let keff = (0..nmodes)
+            .map(|i| modes.omega[i].powi(2) + nm.a1 * damping[i] + nm.a0)
+            .collect();
+        let rows = [Side::Left, Side::Right].map(|side| modal_rows(&viaduct, &modes, side));
+        let k_factor = if options.static_correction {
+            Some(viaduct.k.cholesky("the stiffness matrix K")?)
+        } else {
+            None
+        };
+        let static_u = if options.step.self_weight {
+            Some(viaduct.static_response(&[], true)?)
+        } else {
+            None
+        };
+        let n = viaduct.n_dofs();
+        let zero = ModalState {
+            q: vec![0.0; nmodes],
+            qd: vec![0.0; nmodes],
+            qdd: vec![0.0; nmodes],
+            corr: k_factor
+                .as_ref()
+                .map(|_| [vec![0.0; n], vec![0.0; n], vec![0.0; n]]),
+        };
+        Ok(Self {
+            viaduct,
+            modes,
+            nm,
+            damping,
+            keff,
+            rows,
+            k_factor,
+            committed: zero.clone(),
+            trial: zero,
+            static_u,
+            force: vec![0.0; nmodes],
+            time: 0.0,
+        })
+    }
+
+    /// The modes in use.
+    pub fn modes(&self) -> &Modes {
+        &self.modes
+    }
+
+    /// Modal coordinates of the trial state.
+    pub fn coordinates(&self) -> &[f64] {
+        &self.trial.q
+    }
+
+    /// Modal forces Φᵀ F of `loads` into `self.force`.
+    fn modal_forces(&mut self, loads: &[RailLoad]) {
+        let nmodes = self.modes.len();
+        self.force.iter_mut().for_each(|f| *f = 0.0);
+        for l in loads {
+            let si = side_index(l.side);
+            let Some(p) = self.viaduct.rails[si].locate(l.s) else {
+                continue;
+            };
+            let carrier = &self.viaduct.rails[si].carriers[p.carrier];
+            let (cy, cz) = carrier.coefficients(p.xi);
+            let base = p.carrier * NR * nmodes;
+            let rows = &self.rows[si][base..base + NR * nmodes];
+            for k in 0..NR {
+                let g = cy[k] * l.fy + cz[k] * l.fz;
+                if g != 0.0 {
+                    let row = &rows[k * nmodes..(k + 1) * nmodes];
+                    for (f, r) in self.force.iter_mut().zip(row) {
+                        *f += g * r;
+                    }
+                }
+            }
+        }
+    }
+
+    /// K⁻¹F − Φ Ω⁻² Φᵀ F for the loads whose modal forces are in `self.force`.
+    fn correction(&self, factor: &Factor, loads: &[RailLoad]) -> Vec<f64> {
+        let n = self.viaduct.n_dofs();
+        let mut u = vec![0.0; n];
+        self.viaduct.add_loads(loads, &mut u);
+        factor.solve_in_place(&mut u);
+        for (i, f) in self.force.iter().enumerate() {
+            let c = f / self.modes.omega[i].powi(2);
+            for (a, p) in u.iter_mut().zip(self.modes.shape(i)) {
+                *a -= c * p;
+            }
+        }
+        u
+    }
+
+    /// Σ rows · x per ROW_DOF for a located carrier.
+    fn carrier_dofs(&self, si: usize, carrier: usize, x: &[f64]) -> [f64; NR] {
+        let nmodes = self.modes.len();
+        let base = carrier * NR * nmodes;
+        std::array::from_fn(|k| {
+            let row = &self.rows[si][base + k * nmodes..base + (k + 1) * nmodes];
+            row.iter().zip(x).map(|(r, q)| r * q).sum()
+        })
+    }
+
+    fn modal_eval(&self, rows: &ProbeRows, q: &[f64]) -> [f64; 6] {
+        std::array::from_fn(|d| {
+            rows.rows[d]
+                .iter()
+                .map(|&(i, w)| {
+                    w * (0..q.len())
+                        .map(|m| self.modes.shapes[m * self.modes.n + i] * q[m])
+                        .sum::<f64>()
+                })
+                .sum()
+        })
+    }
+}
+
+/// Per carrier of `side`, for each ROW_DOF: its value in every mode.
+fn modal_rows(v: &Viaduct, modes: &Modes, side: Side) -> Vec<f64> {
+    let nmodes = modes.len();
+    let line = &v.rails[side_index(side)];
+    let mut out = vec![0.0; line.carriers.len() * NR * nmodes];
+    for (c, carrier) in line.carriers.iter().enumerate() {
+        for k in 0..NR {
+            let dst = &mut out[(c * NR + k) * nmodes..(c * NR + k + 1) * nmodes];
+            for (m, slot) in dst.iter_mut().enumerate() {
+                let phi = modes.shape(m);
+                *slot = carrier.rows[k].iter().map(|&(i, w)| w * phi[i]).sum();
+            }
+        }
+    }
+    out
+}
+
+impl Stepper for ModalStepper {
+    fn dt(&self) -> f64 {
+        self.nm.h
+    }
+
+    fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn trial(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
+        self.modal_forces(loads);
+        let nm = self.nm;
+        let c = &self.committed;
+        let t = &mut self.trial;
+        for i in 0..self.force.len() {
+            let hist = nm.a0 * c.q[i]
+                + nm.a2 * c.qd[i]
+                + c.qdd[i]
+                + self.damping[i] * (nm.a1 * c.q[i] + c.qd[i]);
+            let q1 = (self.force[i] + hist) / self.keff[i];
+            let (v1, a1) = nm.update(c.q[i], c.qd[i], c.qdd[i], q1);
+            t.q[i] = q1;
+            t.qd[i] = v1;
+            t.qdd[i] = a1;
+        }
+        if let Some(factor) = &self.k_factor {
+            let u = self.correction(factor, loads);
+            let h = nm.h;
+            let old = self
+                .committed
+                .corr
+                .as_ref()
+                .expect("correction state exists");
+            let v: Vec<f64> = u.iter().zip(&old[0]).map(|(a, b)| (a - b) / h).collect();
+            let a: Vec<f64> = v.iter().zip(&old[1]).map(|(a, b)| (a - b) / h).collect();
+            self.trial.corr = Some([u, v, a]);
+        }
+        Ok(())
+    }
+
+    fn commit(&mut self) {
+        std::mem::swap(&mut self.committed, &mut self.trial);
+        self.trial.clone_from(&self.committed);
+        self.time += self.nm.h;
+    }
+
+    fn set_static(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
+        self.modal_forces(loads);
+        for i in 0..self.force.len() {
+            self.committed.q[i] = self.force[i] / self.modes.omega[i].powi(2);
+            self.committed.qd[i] = 0.0;
+            self.committed.qdd[i] = 0.0;
+        }
+        if let Some(factor) = &self.k_factor {
+            let u = self.correction(factor, loads);
+            let n = u.len();
+            self.committed.corr = Some([u, vec![0.0; n], vec![0.0; n]]);
+        }
+        self.trial = self.committed.clone();
+        Ok(())
+    }
+
+    fn rail_state(&self, side: Side, s: f64) -> RailState {
+        let si = side_index(side);
+        let Some(p) = self.viaduct.rails[si].locate(s) else {
+            return RailState::default();
+        };
+        let carrier = &self.viaduct.rails[si].carriers[p.carrier];
+        let (cy, cz) = carrier.coefficients(p.xi);
+        let du = self.carrier_dofs(si, p.carrier, &self.trial.q);
+        let dv = self.carrier_dofs(si, p.carrier, &self.trial.qd);
+        let dot = |c: &[f64; NR], d: &[f64; NR]| c.iter().zip(d).map(|(a, b)| a * b).sum::<f64>();
+        let mut st = RailState {
+            disp: [dot(&cy, &du), dot(&cz, &du)],
+            vel: [dot(&cy, &dv), dot(&cz, &dv)],
+        };
+        if let Some([u, v, _]) = &self.trial.corr {
+            let a = self.viaduct.rail_value(side, p, u);
+            let b = self.viaduct.rail_value(side, p, v);
+            for k in 0..2 {
+                st.disp[k] += a[k];
+                st.vel[k] += b[k];
+            }
+        }
+        if let Some(su) = &self.static_u {
+            let a = self.viaduct.rail_value(side, p, su);
+            st.disp[0] += a[0];
+            st.disp[1] += a[1];
+        }
+        st
+    }
+
+    fn probe(&self, rows: &ProbeRows) -> ProbeState {
+        let mut st = ProbeState {
+            disp: self.modal_eval(rows, &self.trial.q),
+            vel: self.modal_eval(rows, &self.trial.qd),
+            acc: self.modal_eval(rows, &self.trial.qdd),
+        };
+        let add =
+            |dst: &mut [f64; 6], src: [f64; 6]| dst.iter_mut().zip(src).for_each(|(a, b)| *a += b);
+        if let Some([u, v, a]) = &self.trial.corr {
+            add(&mut st.disp, rows.eval(u));
+            add(&mut st.vel, rows.eval(v));
+            add(&mut st.acc, rows.eval(a));
+        }
+        if let Some(su) = &self.static_u {
+            add(&mut st.disp, rows.eval(su));
+        }
+        st
+    }
+}

@@ -1,0 +1,97 @@
+//! The time-stepping interface the coupled solver drives.
+//!
+//! Per step of length `dt`: call [`Stepper::trial`] with the current estimate of the rail
+//! loads (it computes the end-of-step state and may be called again with updated loads,
+//! each call starting from the committed state), read the rail motion under the poles with
+//! [`Stepper::rail_state`] / [`Stepper::rail_states`], and [`Stepper::commit`] once the
+//! coupling has converged. Readings always refer to the latest trial state (or the
+//! committed one if no trial has been made since). Motion is relative to the undeformed
+//! viaduct, plus the self-weight deflection when `self_weight` is set.
+
+use super::error::ViaductError;
+use super::probe::{ProbeRows, ProbeState};
+use super::rail_map::{RailLoad, RailState};
+use crate::track::Side;
+
+/// Options common to both integrators.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StepOptions {
+    /// Time step, s.
+    pub dt: f64,
+    /// Report motion including the static self-weight deflection (the dynamic problem is
+    /// solved about it either way; linear superposition makes both exact).
+    pub self_weight: bool,
+}
+
+impl StepOptions {
+    pub fn new(dt: f64) -> Self {
+        Self {
+            dt,
+            self_weight: false,
+        }
+    }
+
+    pub(crate) fn validate(&self) -> Result<(), ViaductError> {
+        if self.dt.is_finite() && self.dt > 0.0 {
+            Ok(())
+        } else {
+            Err(ViaductError::InvalidStep(format!(
+                "dt = {} s: the time step must be a positive number of seconds",
+                self.dt
+            )))
+        }
+    }
+}
+
+/// An implicit integrator of the viaduct (Newmark average acceleration: unconditionally
+/// stable, no numerical damping).
+pub trait Stepper {
+    /// Time step, s.
+    fn dt(&self) -> f64;
+    /// Time of the committed state, s.
+    fn time(&self) -> f64;
+    /// Compute the state at `time() + dt()` under `loads` (held at end-of-step values).
+    fn trial(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError>;
+    /// Accept the last trial state.
+    fn commit(&mut self);
+    /// Put the structure at rest in static equilibrium under `loads` (e.g. a train already
+    /// standing on the spans at t = 0).
+    fn set_static(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError>;
+    /// Rail motion at arc `s` of `side` (zero off the modelled spans: a rigid rail).
+    fn rail_state(&self, side: Side, s: f64) -> RailState;
+    /// Batched [`Stepper::rail_state`]: `out` is cleared and refilled.
+    fn rail_states(&self, points: &[(Side, f64)], out: &mut Vec<RailState>) {
+        out.clear();
+        out.extend(points.iter().map(|&(side, s)| self.rail_state(side, s)));
+    }
+    /// Motion of a compiled probe (see [`super::Viaduct::probe_rows`]).
+    fn probe(&self, rows: &ProbeRows) -> ProbeState;
+}
+
+/// Newmark average-acceleration constants (β = 1/4, γ = 1/2).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Newmark {
+    pub a0: f64,
+    pub a1: f64,
+    pub a2: f64,
+    pub h: f64,
+}
+
+impl Newmark {
+    pub fn new(h: f64) -> Self {
+        Self {
+            a0: 4.0 / (h * h),
+            a1: 2.0 / h,
+            a2: 4.0 / h,
+            h,
+        }
+    }
+
+    /// End-of-step velocity and acceleration from the new displacement.
+    #[inline]
+    pub fn update(&self, u0: f64, v0: f64, acc0: f64, u1: f64) -> (f64, f64) {
+        let acc1 = self.a0 * (u1 - u0) - self.a2 * v0 - acc0;
+        let v1 = v0 + 0.5 * self.h * (acc0 + acc1);
+        (v1, acc1)
+    }
+}
