@@ -1,2 +1,82 @@
-//! Benchmark placeholder; filled by the issue that owns this subsystem.
-fn main() {}
+//! Viaduct benchmarks: assembly + first 100 modes of a 17-span SML viaduct (rails on
+//! brackets, elastic bearings, piers), and one coupled-style time step (trial, rail states
+//! under every pole, commit) with 1,000 moving pole forces on the modal path.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use guideway::track::{Side, StraightAlignment};
+use guideway::viaduct::modal::ModeTarget;
+use guideway::viaduct::modal_stepper::{ModalOptions, ModalStepper};
+use guideway::viaduct::stepper::{StepOptions, Stepper};
+use guideway::viaduct::*;
+use std::hint::black_box;
+use std::sync::Arc;
+
+fn route() -> StraightAlignment {
+    StraightAlignment {
+        length: 17.0 * 24.768,
+        gauge: 2.24,
+    }
+}
+
+fn assembly_and_modes(c: &mut Criterion) {
+    let mut g = c.benchmark_group("viaduct");
+    g.sample_size(10);
+    g.bench_function("build_17_spans", |b| {
+        b.iter(|| Viaduct::build(black_box(&ViaductSpec::sml(17)), &route()).unwrap())
+    });
+    g.bench_function("build_and_100_modes_17_spans", |b| {
+        b.iter(|| {
+            let v = Viaduct::build(black_box(&ViaductSpec::sml(17)), &route()).unwrap();
+            v.modes(ModeTarget::Count(100)).unwrap()
+        })
+    });
+    g.finish();
+}
+
+/// 500 poles per side at 0.258 m pitch (≈ 5 cars), front at `front` m.
+fn poles(front: f64) -> Vec<RailLoad> {
+    let mut out = Vec::with_capacity(1000);
+    for k in 0..500 {
+        let s = front - 0.258 * k as f64;
+        for side in [Side::Left, Side::Right] {
+            out.push(RailLoad {
+                side,
+                s,
+                fy: 50.0,
+                fz: -2809.7,
+            });
+        }
+    }
+    out
+}
+
+fn modal_step(c: &mut Criterion) {
+    let v = Arc::new(Viaduct::build(&ViaductSpec::sml(17), &route()).unwrap());
+    let modes = v.modes(ModeTarget::Count(100)).unwrap();
+    let opts = ModalOptions {
+        step: StepOptions::new(1e-4),
+        cutoff: ModeTarget::Count(100),
+        static_correction: false,
+    };
+    let mut st = ModalStepper::with_modes(v.clone(), modes, opts).unwrap();
+    let mut front = 200.0;
+    let mut loads = poles(front);
+    let mut points: Vec<(Side, f64)> = loads.iter().map(|l| (l.side, l.s)).collect();
+    let mut states = Vec::with_capacity(1000);
+    c.bench_function("modal_step_1000_poles_100_modes", |b| {
+        b.iter(|| {
+            front += 0.012; // 430 km/h × 1e-4 s
+            for (l, p) in loads.iter_mut().zip(points.iter_mut()) {
+                l.s += 0.012;
+                p.1 += 0.012;
+            }
+            st.trial(&loads).unwrap();
+            st.rail_states(&points, &mut states);
+            st.commit();
+            black_box(&states);
+        })
+    });
+}
+
+criterion_group!(benches, assembly_and_modes, modal_step);
+criterion_main!(benches);

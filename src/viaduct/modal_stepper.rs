@@ -2,8 +2,10 @@
 //! single-DOF Newmark (average acceleration) oscillator, plus an optional static
 //! correction for the truncated modes: u = Φ q + (K⁻¹ F − Φ Ω⁻² Φᵀ F).
 //!
-//! Loads map to modal forces through precomputed per-carrier modal rows (10 element DOFs ×
-//! modes), so a pole costs ~20 × modes multiply-adds; rail motion comes back the same way.
+//! Loads map to sparse nodal forces through the carrier shape functions, then to modal
+//! forces through the transposed mode shapes (one contiguous row of modes per touched DOF;
+//! neighbouring poles share DOFs); rail motion comes back the same way, with each DOF's
+//! modal sum cached per state.
 //! Damping per mode: Rayleigh ζ = α/2ω + βω/2 plus the diagonal of Φᵀ C_bearings Φ (the
 //! off-diagonal coupling of the bearing dashpots is dropped — they are tiny).
 //! The static correction needs one sparse K solve per trial; its velocity and acceleration
@@ -51,8 +53,10 @@ pub struct ModalStepper {
     damping: Vec<f64>,
     /// Effective stiffness per mode.
     keff: Vec<f64>,
-    /// Per side: carriers × [`ROW_DOFS`] × modes.
-    rows: [Vec<f64>; 2],
+    /// Mode shapes transposed (DOF-major: n × modes), so a DOF's modal row is contiguous.
+    phi_t: Vec<f64>,
+    /// Scratch for loads → nodal forces (dense, with the list of touched DOFs).
+    scratch: std::cell::RefCell<Scratch>,
     k_factor: Option<Factor>,
     committed: ModalState,
     trial: ModalState,
@@ -88,7 +92,14 @@ impl ModalStepper {
         let keff = (0..nmodes)
             .map(|i| modes.omega[i].powi(2) + nm.a1 * damping[i] + nm.a0)
             .collect();
-        let rows = [Side::Left, Side::Right].map(|side| modal_rows(&viaduct, &modes, side));
+        let n = viaduct.n_dofs();
+        let mut phi_t = vec![0.0; n * nmodes];
+        for m in 0..nmodes {
+            for (i, p) in modes.shape(m).iter().enumerate() {
+                phi_t[i * nmodes + m] = *p;
+            }
+        }
+        let scratch = std::cell::RefCell::new(Scratch::new(n));
         let k_factor = if options.static_correction {
             Some(viaduct.k.cholesky("the stiffness matrix K")?)
         } else {
@@ -99,7 +110,6 @@ impl ModalStepper {
         } else {
             None
         };
-        let n = viaduct.n_dofs();
         let zero = ModalState {
             q: vec![0.0; nmodes],
             qd: vec![0.0; nmodes],
@@ -114,7 +124,8 @@ impl ModalStepper {
             nm,
             damping,
             keff,
-            rows,
+            phi_t,
+            scratch,
             k_factor,
             committed: zero.clone(),
             trial: zero,
@@ -134,10 +145,13 @@ impl ModalStepper {
         &self.trial.q
     }
 
-    /// Modal forces Φᵀ F of `loads` into `self.force`.
+    /// Modal forces Φᵀ F of `loads` into `self.force`: loads → sparse nodal forces →
+    /// one contiguous modal row per touched DOF (poles share nodes, so this is cheaper
+    /// than per-load modal rows).
     fn modal_forces(&mut self, loads: &[RailLoad]) {
         let nmodes = self.modes.len();
-        self.force.iter_mut().for_each(|f| *f = 0.0);
+        let mut sc = self.scratch.borrow_mut();
+        sc.clear_forces();
         for l in loads {
             let si = side_index(l.side);
             let Some(p) = self.viaduct.rails[si].locate(l.s) else {
@@ -145,18 +159,40 @@ impl ModalStepper {
             };
             let carrier = &self.viaduct.rails[si].carriers[p.carrier];
             let (cy, cz) = carrier.coefficients(p.xi);
-            let base = p.carrier * NR * nmodes;
-            let rows = &self.rows[si][base..base + NR * nmodes];
             for k in 0..NR {
                 let g = cy[k] * l.fy + cz[k] * l.fz;
                 if g != 0.0 {
-                    let row = &rows[k * nmodes..(k + 1) * nmodes];
-                    for (f, r) in self.force.iter_mut().zip(row) {
-                        *f += g * r;
+                    for &(i, w) in &carrier.rows[k] {
+                        sc.add_force(i, w * g);
                     }
                 }
             }
         }
+        self.force.iter_mut().for_each(|f| *f = 0.0);
+        for &i in &sc.touched {
+            let fi = sc.force[i];
+            let row = &self.phi_t[i * nmodes..(i + 1) * nmodes];
+            for (f, r) in self.force.iter_mut().zip(row) {
+                *f += fi * r;
+            }
+        }
+    }
+
+    /// Modal displacement and velocity of reduced DOF `i` (cached per state).
+    fn dof_motion(&self, sc: &mut Scratch, i: usize) -> (f64, f64) {
+        if sc.stamp[i] == sc.version {
+            return sc.motion[i];
+        }
+        let nmodes = self.modes.len();
+        let row = &self.phi_t[i * nmodes..(i + 1) * nmodes];
+        let (u, v) = dot2(row, &self.trial.q, &self.trial.qd);
+        sc.stamp[i] = sc.version;
+        sc.motion[i] = (u, v);
+        (u, v)
+    }
+
+    fn invalidate(&self) {
+        self.scratch.borrow_mut().version += 1;
     }
 
     /// K⁻¹F − Φ Ω⁻² Φᵀ F for the loads whose modal forces are in `self.force`.
@@ -174,16 +210,6 @@ impl ModalStepper {
         u
     }
 
-    /// Σ rows · x per ROW_DOF for a located carrier.
-    fn carrier_dofs(&self, si: usize, carrier: usize, x: &[f64]) -> [f64; NR] {
-        let nmodes = self.modes.len();
-        let base = carrier * NR * nmodes;
-        std::array::from_fn(|k| {
-            let row = &self.rows[si][base + k * nmodes..base + (k + 1) * nmodes];
-            row.iter().zip(x).map(|(r, q)| r * q).sum()
-        })
-    }
-
     fn modal_eval(&self, rows: &ProbeRows, q: &[f64]) -> [f64; 6] {
         std::array::from_fn(|d| {
             rows.rows[d]
@@ -198,21 +224,65 @@ impl ModalStepper {
     }
 }
 
-/// Per carrier of `side`, for each ROW_DOF: its value in every mode.
-fn modal_rows(v: &Viaduct, modes: &Modes, side: Side) -> Vec<f64> {
-    let nmodes = modes.len();
-    let line = &v.rails[side_index(side)];
-    let mut out = vec![0.0; line.carriers.len() * NR * nmodes];
-    for (c, carrier) in line.carriers.iter().enumerate() {
-        for k in 0..NR {
-            let dst = &mut out[(c * NR + k) * nmodes..(c * NR + k + 1) * nmodes];
-            for (m, slot) in dst.iter_mut().enumerate() {
-                let phi = modes.shape(m);
-                *slot = carrier.rows[k].iter().map(|&(i, w)| w * phi[i]).sum();
-            }
+/// (r·a, r·b) with independent partial sums, so the compiler can vectorise and the adds
+/// do not wait on each other.
+#[inline]
+fn dot2(r: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
+    let mut su = [0.0; 4];
+    let mut sv = [0.0; 4];
+    let n4 = r.len() / 4 * 4;
+    for j in (0..n4).step_by(4) {
+        for l in 0..4 {
+            su[l] += r[j + l] * a[j + l];
+            sv[l] += r[j + l] * b[j + l];
         }
     }
-    out
+    let (mut u, mut v) = (su[0] + su[1] + su[2] + su[3], sv[0] + sv[1] + sv[2] + sv[3]);
+    for j in n4..r.len() {
+        u += r[j] * a[j];
+        v += r[j] * b[j];
+    }
+    (u, v)
+}
+
+/// Reusable scratch of the modal stepper.
+#[derive(Debug, Clone)]
+struct Scratch {
+    force: Vec<f64>,
+    touched: Vec<usize>,
+    is_touched: Vec<bool>,
+    motion: Vec<(f64, f64)>,
+    stamp: Vec<u64>,
+    version: u64,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Self {
+        Self {
+            force: vec![0.0; n],
+            touched: Vec::new(),
+            is_touched: vec![false; n],
+            motion: vec![(0.0, 0.0); n],
+            stamp: vec![0; n],
+            version: 1,
+        }
+    }
+
+    fn clear_forces(&mut self) {
+        for &i in &self.touched {
+            self.force[i] = 0.0;
+            self.is_touched[i] = false;
+        }
+        self.touched.clear();
+    }
+
+    fn add_force(&mut self, i: usize, f: f64) {
+        if !self.is_touched[i] {
+            self.is_touched[i] = true;
+            self.touched.push(i);
+        }
+        self.force[i] += f;
+    }
 }
 
 impl Stepper for ModalStepper {
@@ -225,6 +295,7 @@ impl Stepper for ModalStepper {
     }
 
     fn trial(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
+        self.invalidate();
         self.modal_forces(loads);
         let nm = self.nm;
         let c = &self.committed;
@@ -256,12 +327,14 @@ impl Stepper for ModalStepper {
     }
 
     fn commit(&mut self) {
+        self.invalidate();
         std::mem::swap(&mut self.committed, &mut self.trial);
         self.trial.clone_from(&self.committed);
         self.time += self.nm.h;
     }
 
     fn set_static(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
+        self.invalidate();
         self.modal_forces(loads);
         for i in 0..self.force.len() {
             self.committed.q[i] = self.force[i] / self.modes.omega[i].powi(2);
@@ -284,13 +357,21 @@ impl Stepper for ModalStepper {
         };
         let carrier = &self.viaduct.rails[si].carriers[p.carrier];
         let (cy, cz) = carrier.coefficients(p.xi);
-        let du = self.carrier_dofs(si, p.carrier, &self.trial.q);
-        let dv = self.carrier_dofs(si, p.carrier, &self.trial.qd);
-        let dot = |c: &[f64; NR], d: &[f64; NR]| c.iter().zip(d).map(|(a, b)| a * b).sum::<f64>();
-        let mut st = RailState {
-            disp: [dot(&cy, &du), dot(&cz, &du)],
-            vel: [dot(&cy, &dv), dot(&cz, &dv)],
-        };
+        let mut st = RailState::default();
+        let mut sc = self.scratch.borrow_mut();
+        for k in 0..NR {
+            let (mut du, mut dv) = (0.0, 0.0);
+            for &(i, w) in &carrier.rows[k] {
+                let (u, v) = self.dof_motion(&mut sc, i);
+                du += w * u;
+                dv += w * v;
+            }
+            st.disp[0] += cy[k] * du;
+            st.disp[1] += cz[k] * du;
+            st.vel[0] += cy[k] * dv;
+            st.vel[1] += cz[k] * dv;
+        }
+        drop(sc);
         if let Some([u, v, _]) = &self.trial.corr {
             let a = self.viaduct.rail_value(side, p, u);
             let b = self.viaduct.rail_value(side, p, v);
