@@ -1,0 +1,167 @@
+//! Gap controllers as plain data ([`ControllerSpec`]) and their compiled laws.
+//!
+//! Error e = h − h0 (positive when the gap is too large), ė = ḣ. Voltage laws give
+//! V = V0 + σ (kp e + ki ∫e dt + kd ė − kf Δi) with V0 = σR0 i0 the static voltage of the
+//! pole; the current law commands i = i0 + kp e + kd ė directly (ideal current source).
+
+use crate::train::error::{TrainError, TrainResult};
+use crate::train::lqr;
+use crate::train::magnet::{ElectromagnetSpec, PoleLinearisation};
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+/// A gap controller, as a user describes it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "law", rename_all = "snake_case")]
+pub enum ControllerSpec {
+    /// The source's law V = V0 + kp (h − h0) + kd ḣ (kp V/m, kd V·s/m).
+    VoltagePd { kp: f64, kd: f64 },
+    /// V = V0 + kp e + ki ∫e dt + kd ė (ki V/(m·s)).
+    VoltagePid { kp: f64, ki: f64, kd: f64 },
+    /// Current command i = i0 + kp e + kd ė (kp A/m, kd A·s/m); stable only if kp > i0/h0.
+    CurrentPd { kp: f64, kd: f64 },
+    /// Linear-quadratic regulator on the pole state (Δh, Δḣ, Δi) with input ΔV, designed
+    /// on the linearised single pole of mass `design_mass` (default P0/g) carrying P0.
+    Lqr {
+        /// Diagonal state weights for (Δh [m], Δḣ [m/s], Δi [A]).
+        q: [f64; 3],
+        /// Input weight on ΔV [V].
+        r: f64,
+        #[serde(default)]
+        design_mass: Option<f64>,
+    },
+}
+
+impl ControllerSpec {
+    /// The source's controller: R0 = 1 Ω, kp = 4000 V/m, kd = 2000 V·s/m.
+    pub fn sml() -> Self {
+        ControllerSpec::VoltagePd {
+            kp: 4000.0,
+            kd: 2000.0,
+        }
+    }
+}
+
+/// Which poles one controller drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControlMode {
+    /// Every pole has its own controller, fed by its own gap (default).
+    #[default]
+    PerPole,
+    /// One controller per magnet, fed by the mean gap (and rate, current) of its poles;
+    /// every pole keeps its own coil and static bias.
+    PerMagnet,
+}
+
+/// A compiled controller law (per standard pole).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ControlLaw {
+    /// ΔV = kp e + ki z + kd ė − kf Δi (z = ∫e dt).
+    Voltage { kp: f64, ki: f64, kd: f64, kf: f64 },
+    /// i = i0 + kp e + kd ė.
+    Current { kp: f64, kd: f64 },
+}
+
+impl ControlLaw {
+    pub fn compile(
+        spec: &ControllerSpec,
+        em: &ElectromagnetSpec,
+        gravity: f64,
+    ) -> TrainResult<Self> {
+        let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+        let bad = |m: String| Err(TrainError::InvalidSpec(m));
+        match *spec {
+            ControllerSpec::VoltagePd { kp, kd } => {
+                if !finite(&[kp, kd]) {
+                    return bad("controller gains must be finite".into());
+                }
+                Ok(ControlLaw::Voltage {
+                    kp,
+                    ki: 0.0,
+                    kd,
+                    kf: 0.0,
+                })
+            }
+            ControllerSpec::VoltagePid { kp, ki, kd } => {
+                if !finite(&[kp, ki, kd]) {
+                    return bad("controller gains must be finite".into());
+                }
+                Ok(ControlLaw::Voltage {
+                    kp,
+                    ki,
+                    kd,
+                    kf: 0.0,
+                })
+            }
+            ControllerSpec::CurrentPd { kp, kd } => {
+                if !finite(&[kp, kd]) {
+                    return bad("controller gains must be finite".into());
+                }
+                Ok(ControlLaw::Current { kp, kd })
+            }
+            ControllerSpec::Lqr { q, r, design_mass } => {
+                let k = lqr_pole_gain(em, q, r, design_mass, gravity)?;
+                Ok(ControlLaw::Voltage {
+                    kp: -k[0],
+                    ki: 0.0,
+                    kd: -k[1],
+                    kf: k[2],
+                })
+            }
+        }
+    }
+
+    pub fn has_integral(&self) -> bool {
+        matches!(self, ControlLaw::Voltage { ki, .. } if *ki != 0.0)
+    }
+}
+
+/// Linearised standard pole under a rigid rail, state (Δh, Δḣ, Δi), input ΔV:
+/// m Δḧ = kh Δh − ki Δi, L0 Δi̇ = ΔV − R0 Δi + ki Δḣ.
+pub fn pole_state_model(em: &ElectromagnetSpec, mass: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+    let lin = PoleLinearisation::new(em, em.nominal_force);
+    let a = DMatrix::from_row_slice(
+        3,
+        3,
+        &[
+            0.0,
+            1.0,
+            0.0,
+            lin.kh / mass,
+            0.0,
+            -lin.ki / mass,
+            0.0,
+            lin.ki / lin.l0,
+            -lin.r0 / lin.l0,
+        ],
+    );
+    let b = DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0 / lin.l0]);
+    (a, b)
+}
+
+/// LQR gain (u = −K x) for the standard pole.
+pub fn lqr_pole_gain(
+    em: &ElectromagnetSpec,
+    q: [f64; 3],
+    r: f64,
+    design_mass: Option<f64>,
+    gravity: f64,
+) -> TrainResult<[f64; 3]> {
+    if !(q.iter().all(|x| x.is_finite() && *x >= 0.0) && r.is_finite() && r > 0.0) {
+        return Err(TrainError::InvalidSpec(
+            "LQR weights: q must be finite and non-negative, r finite and positive".into(),
+        ));
+    }
+    let mass = design_mass.unwrap_or(em.nominal_force / gravity);
+    if !(mass.is_finite() && mass > 0.0) {
+        return Err(TrainError::InvalidSpec(
+            "LQR design mass must be positive".into(),
+        ));
+    }
+    let (a, b) = pole_state_model(em, mass);
+    let qm = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&q));
+    let rm = DMatrix::from_element(1, 1, r);
+    let sol = lqr::care(&a, &b, &qm, &rm)?;
+    Ok([sol.k[(0, 0)], sol.k[(0, 1)], sol.k[(0, 2)]])
+}

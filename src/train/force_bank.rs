@@ -1,0 +1,246 @@
+//! Per-pole coil and controller states, advanced over a time step without allocation.
+//!
+//! Committed states are those at t_n; `update` computes trial states at t_{n+1} from
+//! trial gaps and gap rates (the coupled solver calls it once per iteration) and
+//! `commit` accepts them. Coils integrate the flux by the trapezoidal rule:
+//! λ' = λ + dt/2 [(V − R i) + (V' − R i')], with i' = λ' h'/(2σK0) solved exactly.
+
+use crate::train::control::ControlLaw;
+use crate::train::magnet::ElectromagnetSpec;
+
+/// A controller and the contiguous poles it drives.
+#[derive(Debug, Clone)]
+pub struct Channel {
+    pub start: usize,
+    pub end: usize,
+    pub law: ControlLaw,
+}
+
+/// The pole force law of one element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ElementLaw {
+    /// Magnet pole driven by channel `channel`.
+    Magnet { channel: usize },
+    /// Linear contact F = F0 + k h + c ḣ (h = compression).
+    Contact { stiffness: f64, damping: f64 },
+}
+
+#[derive(Debug, Clone)]
+pub struct ForceBank {
+    pub em: ElectromagnetSpec,
+    pub law: Vec<ElementLaw>,
+    pub channels: Vec<Channel>,
+    /// σ per pole.
+    pub size: Vec<f64>,
+    /// Reference gap h_ref (h0 for magnets, 0 for contacts).
+    pub h_ref: Vec<f64>,
+    /// Static state per pole.
+    pub f0: Vec<f64>,
+    pub i0: Vec<f64>,
+    pub v0: Vec<f64>,
+    // committed (t_n)
+    pub flux: Vec<f64>,
+    pub current: Vec<f64>,
+    pub voltage: Vec<f64>,
+    pub force: Vec<f64>,
+    pub gap: Vec<f64>,
+    pub rate: Vec<f64>,
+    pub integral: Vec<f64>,
+    // trial (t_{n+1})
+    pub flux_t: Vec<f64>,
+    pub current_t: Vec<f64>,
+    pub voltage_t: Vec<f64>,
+    pub force_t: Vec<f64>,
+    pub gap_t: Vec<f64>,
+    pub rate_t: Vec<f64>,
+    pub integral_t: Vec<f64>,
+}
+
+impl ForceBank {
+    /// Bank at the static state: forces `f0` at gap h_ref, currents from the forces.
+    pub fn new(
+        em: ElectromagnetSpec,
+        law: Vec<ElementLaw>,
+        channels: Vec<Channel>,
+        size: Vec<f64>,
+        f0: Vec<f64>,
+    ) -> Self {
+        let n = law.len();
+        let mut h_ref = vec![0.0; n];
+        let mut i0 = vec![0.0; n];
+        let mut v0 = vec![0.0; n];
+        let mut flux = vec![0.0; n];
+        for p in 0..n {
+            if let ElementLaw::Magnet { .. } = law[p] {
+                h_ref[p] = em.h0;
+                i0[p] = em.current_for_force(size[p], f0[p], em.h0);
+                v0[p] = size[p] * em.r0 * i0[p];
+                flux[p] = em.flux(size[p], i0[p], em.h0);
+            }
+        }
+        let nc = channels.len();
+        ForceBank {
+            em,
+            law,
+            channels,
+            size,
+            gap: h_ref.clone(),
+            gap_t: h_ref.clone(),
+            h_ref,
+            force: f0.clone(),
+            force_t: f0.clone(),
+            f0,
+            current: i0.clone(),
+            current_t: i0.clone(),
+            i0,
+            voltage: v0.clone(),
+            voltage_t: v0.clone(),
+            v0,
+            flux_t: flux.clone(),
+            flux,
+            rate: vec![0.0; n],
+            rate_t: vec![0.0; n],
+            integral: vec![0.0; nc],
+            integral_t: vec![0.0; nc],
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.law.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.law.is_empty()
+    }
+
+    fn channel_means(
+        &self,
+        c: &Channel,
+        gap: &[f64],
+        rate: &[f64],
+        current: &[f64],
+    ) -> (f64, f64, f64) {
+        let n = (c.end - c.start) as f64;
+        let (mut e, mut ed, mut di) = (0.0, 0.0, 0.0);
+        for p in c.start..c.end {
+            e += gap[p] - self.h_ref[p];
+            ed += rate[p];
+            di += current[p] - self.i0[p];
+        }
+        (e / n, ed / n, di / n)
+    }
+
+    /// Controller output per standard pole for channel errors (e, ė, Δī) and integral z.
+    fn law_output(law: &ControlLaw, e: f64, ed: f64, di: f64, z: f64) -> f64 {
+        match *law {
+            ControlLaw::Voltage { kp, ki, kd, kf } => kp * e + ki * z + kd * ed - kf * di,
+            ControlLaw::Current { kp, kd } => kp * e + kd * ed,
+        }
+    }
+
+    /// Trial states at t + dt for trial gaps `gap` and rates `rate` (one per pole).
+    /// Trial forces end up in `force_t`.
+    pub fn update(&mut self, dt: f64, gap: &[f64], rate: &[f64]) {
+        self.gap_t.copy_from_slice(gap);
+        self.rate_t.copy_from_slice(rate);
+        let em = self.em;
+        for ci in 0..self.channels.len() {
+            let ch = self.channels[ci].clone();
+            let (e0, _, _) = self.channel_means(&ch, &self.gap, &self.rate, &self.current);
+            // The current feedback (LQR) uses the latest trial current: the coupled
+            // iteration converges it to the implicit value.
+            let (e1, ed1, di1) = self.channel_means(&ch, gap, rate, &self.current_t);
+            let z1 = self.integral[ci] + 0.5 * dt * (e0 + e1);
+            self.integral_t[ci] = z1;
+            let out = Self::law_output(&ch.law, e1, ed1, di1, z1);
+            for p in ch.start..ch.end {
+                let s = self.size[p];
+                let h = gap[p];
+                match ch.law {
+                    ControlLaw::Voltage { .. } => {
+                        let r = s * em.r0;
+                        let v1 = self.v0[p] + s * out;
+                        let rhs =
+                            self.flux[p] + 0.5 * dt * (self.voltage[p] - r * self.current[p] + v1);
+                        let lam = rhs / (1.0 + 0.5 * dt * r * h / (2.0 * s * em.k0));
+                        self.flux_t[p] = lam;
+                        self.current_t[p] = em.current(s, lam, h);
+                        self.voltage_t[p] = v1;
+                        self.force_t[p] = em.force_from_flux(s, lam);
+                    }
+                    ControlLaw::Current { .. } => {
+                        let i1 = self.i0[p] + out;
+                        let lam = em.flux(s, i1, h);
+                        self.voltage_t[p] = s * em.r0 * i1 + (lam - self.flux[p]) / dt;
+                        self.flux_t[p] = lam;
+                        self.current_t[p] = i1;
+                        self.force_t[p] = em.force(s, i1, h);
+                    }
+                }
+            }
+        }
+        for p in 0..self.law.len() {
+            if let ElementLaw::Contact { stiffness, damping } = self.law[p] {
+                self.force_t[p] = self.f0[p] + stiffness * gap[p] + damping * rate[p];
+            }
+        }
+    }
+
+    /// Accept the trial states as the states at the new time.
+    pub fn commit(&mut self) {
+        std::mem::swap(&mut self.flux, &mut self.flux_t);
+        std::mem::swap(&mut self.current, &mut self.current_t);
+        std::mem::swap(&mut self.voltage, &mut self.voltage_t);
+        std::mem::swap(&mut self.force, &mut self.force_t);
+        std::mem::swap(&mut self.gap, &mut self.gap_t);
+        std::mem::swap(&mut self.rate, &mut self.rate_t);
+        std::mem::swap(&mut self.integral, &mut self.integral_t);
+        // Start the next iteration from the accepted values.
+        self.current_t.copy_from_slice(&self.current);
+        self.force_t.copy_from_slice(&self.force);
+    }
+
+    /// Set the committed state for given gaps and rates, as right after a sudden change
+    /// from the static state: voltage-driven coils keep their static flux (the flux, not
+    /// the current, cannot jump), current-driven ones follow their law.
+    pub fn reset_to(&mut self, gap: &[f64], rate: &[f64]) {
+        let em = self.em;
+        self.gap.copy_from_slice(gap);
+        self.rate.copy_from_slice(rate);
+        self.integral.iter_mut().for_each(|z| *z = 0.0);
+        for ci in 0..self.channels.len() {
+            let ch = self.channels[ci].clone();
+            for p in ch.start..ch.end {
+                let s = self.size[p];
+                self.flux[p] = em.flux(s, self.i0[p], em.h0);
+                self.current[p] = em.current(s, self.flux[p], gap[p]);
+            }
+            let (e, ed, di) = self.channel_means(&ch, gap, rate, &self.current);
+            let out = Self::law_output(&ch.law, e, ed, di, 0.0);
+            for p in ch.start..ch.end {
+                let s = self.size[p];
+                match ch.law {
+                    ControlLaw::Voltage { .. } => {
+                        self.voltage[p] = self.v0[p] + s * out;
+                        self.force[p] = em.force_from_flux(s, self.flux[p]);
+                    }
+                    ControlLaw::Current { .. } => {
+                        let i = self.i0[p] + out;
+                        self.current[p] = i;
+                        self.flux[p] = em.flux(s, i, gap[p]);
+                        self.voltage[p] = s * em.r0 * i;
+                        self.force[p] = em.force(s, i, gap[p]);
+                    }
+                }
+            }
+        }
+        for p in 0..self.law.len() {
+            if let ElementLaw::Contact { stiffness, damping } = self.law[p] {
+                self.force[p] = self.f0[p] + stiffness * gap[p] + damping * rate[p];
+            }
+        }
+        self.current_t.copy_from_slice(&self.current);
+        self.force_t.copy_from_slice(&self.force);
+        self.flux_t.copy_from_slice(&self.flux);
+    }
+}

@@ -1,0 +1,166 @@
+//! Linearised train + coil + controller system on a rigid guideway, as a dense
+//! state-space matrix A (ẋ = A x) about the static equilibrium.
+//!
+//! State x = [u (n); u̇ (n); Δλ of every voltage-driven pole; ∫e of every integrating
+//! controller]. With Δh_p = −g_p u, Δḣ_p = −g_p u̇:
+//! - voltage-driven pole: ΔF = (i0/h0) Δλ (F = λ²/4σK0), Δλ̇ = ΔV − σR0 Δi,
+//!   Δi = Δλ/L_p + (i0/h0) Δh, ΔV = σ(kp ē + ki z + kd ē̇ − kf Δī) (channel means);
+//! - current-driven pole: ΔF = ki Δi − kh Δh with Δi = kp ē + kd ē̇;
+//! - contact: ΔF = k Δh + c Δḣ;
+//! - M ü = −K u − C u̇ + Σ g_p ΔF_p.
+
+use crate::train::control::ControlLaw;
+use crate::train::force_bank::ElementLaw;
+use crate::train::train::Train;
+use nalgebra::DMatrix;
+
+/// Where the blocks of the state vector start.
+#[derive(Debug, Clone)]
+pub struct StateLayout {
+    pub n_dofs: usize,
+    /// State index of each pole's flux (None for current-driven poles and contacts).
+    pub flux_index: Vec<Option<usize>>,
+    /// State index of each channel's integral (None without integral action).
+    pub integral_index: Vec<Option<usize>>,
+    pub size: usize,
+}
+
+type Row = Vec<(usize, f64)>;
+
+fn scaled(r: &Row, f: f64) -> impl Iterator<Item = (usize, f64)> + '_ {
+    r.iter().map(move |&(i, c)| (i, c * f))
+}
+
+/// Build the state matrix of the linearised train.
+pub fn state_matrix(train: &Train) -> (DMatrix<f64>, StateLayout) {
+    let n = train.n_dofs();
+    let bank = &train.bank;
+    let em = bank.em;
+    let np = train.n_poles();
+    let mut next = 2 * n;
+    let mut flux_index = vec![None; np];
+    for (p, l) in bank.law.iter().enumerate() {
+        if let ElementLaw::Magnet { channel } = l {
+            if matches!(bank.channels[*channel].law, ControlLaw::Voltage { .. }) {
+                flux_index[p] = Some(next);
+                next += 1;
+            }
+        }
+    }
+    let mut integral_index = vec![None; bank.channels.len()];
+    for (c, ch) in bank.channels.iter().enumerate() {
+        if ch.law.has_integral() {
+            integral_index[c] = Some(next);
+            next += 1;
+        }
+    }
+    let size = next;
+    // Rows (over the state) of Δh and Δḣ per pole.
+    let dh: Vec<Row> = train
+        .pole_rows
+        .iter()
+        .map(|r| r.entries.iter().map(|&(i, c)| (i, -c)).collect())
+        .collect();
+    let dhd: Vec<Row> = train
+        .pole_rows
+        .iter()
+        .map(|r| r.entries.iter().map(|&(i, c)| (n + i, -c)).collect())
+        .collect();
+    // Δi rows of voltage-driven poles.
+    let mut di: Vec<Row> = vec![Vec::new(); np];
+    for p in 0..np {
+        if let Some(k) = flux_index[p] {
+            let lp = 2.0 * bank.size[p] * em.k0 / em.h0;
+            di[p].push((k, 1.0 / lp));
+            di[p].extend(scaled(&dh[p], bank.i0[p] / em.h0));
+        }
+    }
+    let mut a = DMatrix::zeros(size, size);
+    let mut force: Vec<Row> = vec![Vec::new(); np];
+    for (c, ch) in bank.channels.iter().enumerate() {
+        let w = 1.0 / (ch.end - ch.start) as f64;
+        let mut e: Row = Vec::new();
+        let mut ed: Row = Vec::new();
+        let mut dibar: Row = Vec::new();
+        for p in ch.start..ch.end {
+            e.extend(scaled(&dh[p], w));
+            ed.extend(scaled(&dhd[p], w));
+            dibar.extend(scaled(&di[p], w));
+        }
+        if let Some(z) = integral_index[c] {
+            for &(i, v) in &e {
+                a[(z, i)] += v;
+            }
+        }
+        for p in ch.start..ch.end {
+            let s = bank.size[p];
+            match ch.law {
+                ControlLaw::Voltage { kp, ki, kd, kf } => {
+                    let k = flux_index[p].expect("voltage pole has a flux state");
+                    let mut rowv: Row = Vec::new();
+                    rowv.extend(scaled(&e, s * kp));
+                    rowv.extend(scaled(&ed, s * kd));
+                    rowv.extend(scaled(&dibar, -s * kf));
+                    if let Some(z) = integral_index[c] {
+                        rowv.push((z, s * ki));
+                    }
+                    rowv.extend(scaled(&di[p], -s * em.r0));
+                    for (i, v) in rowv {
+                        a[(k, i)] += v;
+                    }
+                    force[p].push((k, bank.i0[p] / em.h0));
+                }
+                ControlLaw::Current { kp, kd } => {
+                    let kif = 2.0 * bank.f0[p] / bank.i0[p];
+                    let khf = 2.0 * bank.f0[p] / em.h0;
+                    force[p].extend(scaled(&e, kif * kp));
+                    force[p].extend(scaled(&ed, kif * kd));
+                    force[p].extend(scaled(&dh[p], -khf));
+                }
+            }
+        }
+    }
+    for p in 0..np {
+        if let ElementLaw::Contact { stiffness, damping } = bank.law[p] {
+            force[p].extend(scaled(&dh[p], stiffness));
+            force[p].extend(scaled(&dhd[p], damping));
+        }
+    }
+    // Mechanical rows: u̇ = v; v̇ = M⁻¹(−K u − C v + Gᵀ ΔF).
+    let mut rhs = DMatrix::zeros(n, size);
+    for i in 0..n {
+        for j in 0..n {
+            rhs[(i, j)] = -train.model.stiffness[(i, j)];
+            rhs[(i, n + j)] = -train.model.damping[(i, j)];
+        }
+    }
+    for p in 0..np {
+        for &(i, g) in &train.pole_rows[p].entries {
+            for &(j, f) in &force[p] {
+                rhs[(i, j)] += g * f;
+            }
+        }
+    }
+    let minv_rhs = train
+        .model
+        .mass
+        .clone()
+        .cholesky()
+        .expect("mass matrix checked positive definite at build")
+        .solve(&rhs);
+    for i in 0..n {
+        a[(i, n + i)] = 1.0;
+        for j in 0..size {
+            a[(n + i, j)] = minv_rhs[(i, j)];
+        }
+    }
+    (
+        a,
+        StateLayout {
+            n_dofs: n,
+            flux_index,
+            integral_index,
+            size,
+        },
+    )
+}

@@ -1,0 +1,552 @@
+//! A built train: multibody model + poles + coils/controllers + static state + body
+//! integrator. This is the train side of the coupled solver's interface.
+//!
+//! One coupled step (the coupled solver owns the loop; [`crate::train::rigid_run`] is the
+//! rigid-guideway version):
+//! 1. [`Train::begin_step`] (loads at t+dt that do not iterate);
+//! 2. repeat: [`Train::solve_bodies`] with the current pole-force guess → trial body
+//!    state; rail displacement/velocity + irregularity at every pole along its direction
+//!    → [`Train::pole_gaps`] → gaps and rates; [`Train::update_poles`] → trial coil,
+//!    controller states and pole forces; until the gaps stop changing;
+//! 3. [`Train::check_gaps`], then [`Train::commit_step`].
+//!
+//! Everything per step works in preallocated buffers.
+
+use crate::train::control::{ControlLaw, ControlMode, ControllerSpec};
+use crate::train::error::{TrainError, TrainResult};
+use crate::train::force_bank::{Channel, ElementLaw, ForceBank};
+use crate::train::magnet::ElectromagnetSpec;
+use crate::train::multibody::csr::Csr;
+use crate::train::multibody::{
+    ContactDirection, MagnetKind, MultibodyModel, SparseRow, VehicleSpec,
+};
+use crate::train::newmark::{BodyState, Newmark};
+use crate::train::pole::{MagnetInfo, Pole, PoleKind};
+use crate::train::statics::{self, StaticReport};
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+/// How magnet forces are modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceModel {
+    /// Every pole is its own electromagnet (default).
+    #[default]
+    Distributed,
+    /// The source's comparison model: one concentrated pole per magnet at the mean pole
+    /// position, with σ = Σσ of its poles.
+    Concentrated,
+}
+
+/// Gap limits checked during runs (magnet poles only), m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GapLimits {
+    /// A gap at or below this closes (contact with the rail), m.
+    pub min: f64,
+    /// A gap above this has opened too far (the magnet has lost the rail), m.
+    pub max: f64,
+}
+
+impl Default for GapLimits {
+    fn default() -> Self {
+        Self {
+            min: 0.0,
+            max: 0.05,
+        }
+    }
+}
+
+/// Electromagnets and their control, as a user describes them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MagnetSystemSpec {
+    #[serde(default)]
+    pub electromagnet: ElectromagnetSpec,
+    pub levitation: ControllerSpec,
+    pub guidance: ControllerSpec,
+    #[serde(default)]
+    pub mode: ControlMode,
+    #[serde(default)]
+    pub force_model: ForceModel,
+    /// Bias current of the guidance poles, A (default: the levitation value i0).
+    #[serde(default)]
+    pub guidance_bias_current: Option<f64>,
+    #[serde(default)]
+    pub limits: GapLimits,
+    /// Support stiffness per standard pole used to share the static load (rigid-gap limit), N/m.
+    #[serde(default = "default_support")]
+    pub support_stiffness: f64,
+}
+
+fn default_support() -> f64 {
+    1e9
+}
+
+impl Default for MagnetSystemSpec {
+    /// The SML system: R0 = 1 Ω, kp = 4000 V/m, kd = 2000 V·s/m for levitation and guidance.
+    fn default() -> Self {
+        Self {
+            electromagnet: ElectromagnetSpec::default(),
+            levitation: ControllerSpec::sml(),
+            guidance: ControllerSpec::sml(),
+            mode: ControlMode::PerPole,
+            force_model: ForceModel::Distributed,
+            guidance_bias_current: None,
+            limits: GapLimits::default(),
+            support_stiffness: default_support(),
+        }
+    }
+}
+
+/// The built train.
+#[derive(Debug, Clone)]
+pub struct Train {
+    pub model: MultibodyModel,
+    pub poles: Vec<Pole>,
+    pub magnets: Vec<MagnetInfo>,
+    /// Pole rows: g_p · u is the pole point's displacement along its direction.
+    pub pole_rows: Vec<SparseRow>,
+    pub bank: ForceBank,
+    pub statics: StaticReport,
+    /// Static spring forces carried as preload, one per spring.
+    pub spring_preload: Vec<f64>,
+    pub f_static: Vec<f64>,
+    pub limits: GapLimits,
+    pub spec: MagnetSystemSpec,
+    g: Csr,
+    gt: Csr,
+    integrator: Option<Newmark>,
+    state: BodyState,
+    trial: BodyState,
+    extra_load: Vec<f64>,
+    load: Vec<f64>,
+    gen_force: Vec<f64>,
+    time: f64,
+}
+
+impl Train {
+    /// Build a train from its vehicle description and magnet system; solves the static
+    /// equilibrium so that u = 0 is at rest with every gap at h0.
+    pub fn build(vehicle: &VehicleSpec, spec: &MagnetSystemSpec) -> TrainResult<Train> {
+        spec.electromagnet.validate()?;
+        let em = spec.electromagnet;
+        if !(spec.limits.min < em.h0 && em.h0 < spec.limits.max) {
+            return Err(TrainError::InvalidSpec(format!(
+                "gap limits must bracket h0 = {} m (got min {}, max {})",
+                em.h0, spec.limits.min, spec.limits.max
+            )));
+        }
+        if !(spec.support_stiffness.is_finite() && spec.support_stiffness > 0.0) {
+            return Err(TrainError::InvalidSpec(
+                "support stiffness must be positive".into(),
+            ));
+        }
+        let model = MultibodyModel::build(vehicle)?;
+        let lev = ControlLaw::compile(&spec.levitation, &em, model.gravity)?;
+        let gui = ControlLaw::compile(&spec.guidance, &em, model.gravity)?;
+        let gbias = spec
+            .guidance_bias_current
+            .unwrap_or_else(|| em.nominal_current());
+        if !(gbias.is_finite() && gbias >= 0.0) {
+            return Err(TrainError::InvalidSpec(
+                "guidance bias current must be finite and non-negative".into(),
+            ));
+        }
+
+        let mut poles = Vec::new();
+        let mut magnets = Vec::new();
+        let mut rows = Vec::new();
+        let mut law = Vec::new();
+        let mut channels = Vec::new();
+        let mut support = Vec::new();
+        let mut bias = Vec::new();
+        for m in &vehicle.magnets {
+            let body = model.body_index(&m.body).ok_or_else(|| {
+                TrainError::InvalidSpec(format!("magnet '{}': unknown body '{}'", m.name, m.body))
+            })?;
+            if m.pole_offsets.is_empty() || !(m.pole_size.is_finite() && m.pole_size > 0.0) {
+                return Err(TrainError::InvalidSpec(format!(
+                    "magnet '{}' needs at least one pole and a positive pole size",
+                    m.name
+                )));
+            }
+            let (kind, dir, ctl) = match m.kind {
+                MagnetKind::Levitation => (PoleKind::Levitation, [0.0, 0.0, 1.0], lev),
+                MagnetKind::Guidance => (PoleKind::Guidance, [0.0, -m.side.sign(), 0.0], gui),
+            };
+            let (offsets, size) = match spec.force_model {
+                ForceModel::Distributed => (m.pole_offsets.clone(), m.pole_size),
+                ForceModel::Concentrated => {
+                    let mean = m.pole_offsets.iter().sum::<f64>() / m.pole_offsets.len() as f64;
+                    (vec![mean], m.pole_size * m.pole_offsets.len() as f64)
+                }
+            };
+            let start = poles.len();
+            let mi = magnets.len();
+            for (k, dx) in offsets.iter().enumerate() {
+                let at = [m.centre[0] + dx, m.centre[1], m.centre[2]];
+                let row = model.point_row(body, at, dir);
+                if row.is_empty() {
+                    return Err(TrainError::InvalidSpec(format!(
+                        "magnet '{}': body '{}' cannot move along the pole direction (give it a {} DOF)",
+                        m.name,
+                        m.body,
+                        if kind == PoleKind::Levitation { "z" } else { "y" }
+                    )));
+                }
+                rows.push(row);
+                poles.push(Pole {
+                    name: format!("{}.{}", m.name, k + 1),
+                    kind,
+                    side: m.side,
+                    magnet: Some(mi),
+                    body,
+                    x: at[0],
+                    at,
+                    direction: dir,
+                    size,
+                });
+                law.push(ElementLaw::Magnet { channel: 0 });
+                support.push(spec.support_stiffness * size);
+                bias.push(if kind == PoleKind::Guidance {
+                    em.force(size, gbias, em.h0)
+                } else {
+                    0.0
+                });
+            }
+            let end = poles.len();
+            match spec.mode {
+                ControlMode::PerPole => {
+                    for p in start..end {
+                        law[p] = ElementLaw::Magnet {
+                            channel: channels.len(),
+                        };
+                        channels.push(Channel {
+                            start: p,
+                            end: p + 1,
+                            law: ctl,
+                        });
+                    }
+                }
+                ControlMode::PerMagnet => {
+                    for l in law.iter_mut().take(end).skip(start) {
+                        *l = ElementLaw::Magnet {
+                            channel: channels.len(),
+                        };
+                    }
+                    channels.push(Channel {
+                        start,
+                        end,
+                        law: ctl,
+                    });
+                }
+            }
+            magnets.push(MagnetInfo {
+                name: m.name.clone(),
+                kind,
+                side: m.side,
+                body,
+                poles: start..end,
+            });
+        }
+        for c in &vehicle.contacts {
+            let body = model.body_index(&c.body).ok_or_else(|| {
+                TrainError::InvalidSpec(format!("contact '{}': unknown body '{}'", c.name, c.body))
+            })?;
+            if !(c.stiffness.is_finite()
+                && c.stiffness > 0.0
+                && c.damping.is_finite()
+                && c.damping >= 0.0)
+            {
+                return Err(TrainError::InvalidSpec(format!(
+                    "contact '{}': stiffness must be positive, damping non-negative",
+                    c.name
+                )));
+            }
+            let dir = match c.direction {
+                ContactDirection::Vertical => [0.0, 0.0, 1.0],
+                ContactDirection::Lateral => [0.0, 1.0, 0.0],
+            };
+            let row = model.point_row(body, c.at, dir);
+            if row.is_empty() {
+                return Err(TrainError::InvalidSpec(format!(
+                    "contact '{}': body '{}' cannot move along the contact direction",
+                    c.name, c.body
+                )));
+            }
+            rows.push(row);
+            poles.push(Pole {
+                name: c.name.clone(),
+                kind: PoleKind::Contact,
+                side: c.side,
+                magnet: None,
+                body,
+                x: c.at[0],
+                at: c.at,
+                direction: dir,
+                size: 1.0,
+            });
+            law.push(ElementLaw::Contact {
+                stiffness: c.stiffness,
+                damping: c.damping,
+            });
+            support.push(c.stiffness);
+            bias.push(0.0);
+        }
+
+        let sol = statics::solve_statics(&model, &poles, &rows, &support, &bias)?;
+        let sizes: Vec<f64> = poles.iter().map(|p| p.size).collect();
+        let bank = ForceBank::new(em, law, channels, sizes, sol.pole_force.clone());
+        let report = statics::report(&model, &poles, &rows, &sol, em.nominal_force, &bank.i0);
+
+        let n = model.n_dofs();
+        let np = poles.len();
+        let mut gd = DMatrix::zeros(np, n);
+        for (p, r) in rows.iter().enumerate() {
+            for &(i, a) in &r.entries {
+                gd[(p, i)] = a;
+            }
+        }
+        let g = Csr::from_dense(&gd);
+        let gt = Csr::from_dense(&gd.transpose());
+        Ok(Train {
+            spring_preload: sol.spring_preload,
+            f_static: sol.f_static,
+            model,
+            poles,
+            magnets,
+            pole_rows: rows,
+            bank,
+            statics: report,
+            limits: spec.limits,
+            spec: spec.clone(),
+            g,
+            gt,
+            integrator: None,
+            state: BodyState::zeros(n),
+            trial: BodyState::zeros(n),
+            extra_load: vec![0.0; n],
+            load: vec![0.0; n],
+            gen_force: vec![0.0; n],
+            time: 0.0,
+        })
+    }
+
+    pub fn n_dofs(&self) -> usize {
+        self.model.n_dofs()
+    }
+
+    pub fn n_poles(&self) -> usize {
+        self.poles.len()
+    }
+
+    /// Committed body state (at [`Train::time`]).
+    pub fn state(&self) -> &BodyState {
+        &self.state
+    }
+
+    /// Trial body state of the current step.
+    pub fn trial_state(&self) -> &BodyState {
+        &self.trial
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Factor the Newmark effective stiffness for time step `dt` (call again to change it).
+    pub fn set_time_step(&mut self, dt: f64) -> TrainResult<()> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(TrainError::InvalidSpec(format!(
+                "time step must be positive, got {dt}"
+            )));
+        }
+        self.integrator = Some(Newmark::new(
+            &self.model.mass,
+            &self.model.damping,
+            &self.model.stiffness,
+            dt,
+        )?);
+        Ok(())
+    }
+
+    pub fn time_step(&self) -> Option<f64> {
+        self.integrator.as_ref().map(|i| i.dt)
+    }
+
+    /// Extra generalised load at t + dt (e.g. trajectory-frame inertial forces), one per DOF.
+    pub fn set_extra_load(&mut self, load: &[f64]) -> TrainResult<()> {
+        check_len("extra load", load.len(), self.n_dofs())?;
+        self.extra_load.copy_from_slice(load);
+        Ok(())
+    }
+
+    /// Start a step: the non-iterating part of the Newmark right-hand side.
+    pub fn begin_step(&mut self) -> TrainResult<()> {
+        let integ = self
+            .integrator
+            .as_mut()
+            .ok_or_else(|| TrainError::InvalidSpec("call set_time_step before stepping".into()))?;
+        for i in 0..self.load.len() {
+            self.load[i] = self.f_static[i] + self.extra_load[i];
+        }
+        integ.begin(&self.state, &self.load);
+        Ok(())
+    }
+
+    /// Trial body state at t + dt for the pole forces `forces` (one per pole).
+    pub fn solve_bodies(&mut self, forces: &[f64]) {
+        self.gt.mul_into(forces, &mut self.gen_force);
+        if let Some(integ) = &self.integrator {
+            integ.solve(&self.state, &self.gen_force, &mut self.trial);
+        }
+    }
+
+    /// Gaps and gap rates of every pole for a body state and rail-side inputs:
+    /// `rail[p]` = n_p·(rail displacement + irregularity) at the pole, `rail_rate[p]`
+    /// its rate. h = h_ref + rail − g·u, ḣ = rail_rate − g·v.
+    pub fn pole_gaps(
+        &self,
+        state: &BodyState,
+        rail: &[f64],
+        rail_rate: &[f64],
+        gaps: &mut [f64],
+        rates: &mut [f64],
+    ) {
+        self.g.mul_into(&state.u, gaps);
+        self.g.mul_into(&state.v, rates);
+        for p in 0..gaps.len() {
+            gaps[p] = self.bank.h_ref[p] + rail[p] - gaps[p];
+            rates[p] = rail_rate[p] - rates[p];
+        }
+    }
+
+    /// Gaps/rates for the trial state (convenience for the coupled iteration).
+    pub fn trial_gaps(&self, rail: &[f64], rail_rate: &[f64], gaps: &mut [f64], rates: &mut [f64]) {
+        self.pole_gaps(&self.trial, rail, rail_rate, gaps, rates)
+    }
+
+    /// Advance coils and controllers from the committed state over dt to trial gaps and
+    /// rates; returns the trial pole forces (on the vehicle, along each pole's direction;
+    /// the rail gets the opposite).
+    pub fn update_poles(&mut self, dt: f64, gaps: &[f64], rates: &[f64]) -> &[f64] {
+        self.bank.update(dt, gaps, rates);
+        &self.bank.force_t
+    }
+
+    /// Trial pole forces of the last [`Train::update_poles`].
+    pub fn trial_forces(&self) -> &[f64] {
+        &self.bank.force_t
+    }
+
+    /// Committed pole forces.
+    pub fn forces(&self) -> &[f64] {
+        &self.bank.force
+    }
+
+    /// Typed error if a trial magnet gap left the limits or the trial state diverged.
+    pub fn check_gaps(&self, time: f64) -> TrainResult<()> {
+        for (p, &h) in self.bank.gap_t.iter().enumerate() {
+            if self.poles[p].kind == PoleKind::Contact {
+                continue;
+            }
+            if !h.is_finite() {
+                return Err(TrainError::Diverged { time });
+            }
+            if h <= self.limits.min {
+                return Err(TrainError::GapClosed {
+                    time,
+                    pole: p,
+                    gap: h,
+                    limit: self.limits.min,
+                });
+            }
+            if h > self.limits.max {
+                return Err(TrainError::GapOpened {
+                    time,
+                    pole: p,
+                    gap: h,
+                    limit: self.limits.max,
+                });
+            }
+        }
+        if !self.trial.is_finite() || self.bank.force_t.iter().any(|f| !f.is_finite()) {
+            return Err(TrainError::Diverged { time });
+        }
+        Ok(())
+    }
+
+    /// Accept the trial body and pole states; time advances by dt.
+    pub fn commit_step(&mut self) {
+        std::mem::swap(&mut self.state, &mut self.trial);
+        self.bank.commit();
+        self.time += self.integrator.as_ref().map_or(0.0, |i| i.dt);
+    }
+
+    /// Set the committed state (e.g. an initial offset) with the rail inputs at that
+    /// instant; coils keep their static flux (voltage laws), accelerations follow from
+    /// the equations of motion.
+    pub fn set_state(
+        &mut self,
+        u: &[f64],
+        v: &[f64],
+        rail: &[f64],
+        rail_rate: &[f64],
+    ) -> TrainResult<()> {
+        let n = self.n_dofs();
+        check_len("u", u.len(), n)?;
+        check_len("v", v.len(), n)?;
+        check_len("rail", rail.len(), self.n_poles())?;
+        check_len("rail_rate", rail_rate.len(), self.n_poles())?;
+        self.state.u.copy_from_slice(u);
+        self.state.v.copy_from_slice(v);
+        let mut gaps = vec![0.0; self.n_poles()];
+        let mut rates = vec![0.0; self.n_poles()];
+        self.pole_gaps(&self.state.clone(), rail, rail_rate, &mut gaps, &mut rates);
+        self.bank.reset_to(&gaps, &rates);
+        let mut f = vec![0.0; n];
+        self.gt.mul_into(&self.bank.force, &mut f);
+        let uu = nalgebra::DVector::from_column_slice(u);
+        let vv = nalgebra::DVector::from_column_slice(v);
+        let rhs = nalgebra::DVector::from_iterator(
+            n,
+            (0..n).map(|i| self.f_static[i] + self.extra_load[i] + f[i]),
+        ) - &self.model.stiffness * uu
+            - &self.model.damping * vv;
+        let chol = self
+            .model
+            .mass
+            .clone()
+            .cholesky()
+            .ok_or_else(|| TrainError::Numerical("mass matrix not positive definite".into()))?;
+        let a = chol.solve(&rhs);
+        self.state.a.copy_from_slice(a.as_slice());
+        self.trial = self.state.clone();
+        Ok(())
+    }
+
+    /// Index of a body by name.
+    pub fn body(&self, name: &str) -> Option<usize> {
+        self.model.body_index(name)
+    }
+
+    /// Motion (x, y, z) of a point of a body in the committed state.
+    pub fn point_displacement(&self, body: usize, at: [f64; 3]) -> [f64; 3] {
+        self.model.point_motion(body, at, &self.state.u)
+    }
+
+    /// Profile size of the factored effective stiffness (a measure of step cost).
+    pub fn integrator_profile(&self) -> usize {
+        self.integrator.as_ref().map_or(0, |i| i.profile())
+    }
+}
+
+fn check_len(name: &'static str, got: usize, expected: usize) -> TrainResult<()> {
+    if got != expected {
+        return Err(TrainError::BufferLength {
+            name,
+            got,
+            expected,
+        });
+    }
+    Ok(())
+}
