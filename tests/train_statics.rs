@@ -1,11 +1,115 @@
-//! Static equilibrium of trains on a rigid guideway (validation item 5).
+//! Static equilibrium of trains on a rigid guideway (validation item 5): every levitation
+//! pole carries its share of the weight at h0, springs are preloaded, no start transient.
 
+use guideway::track::alignment::Side;
+use guideway::train::pole::PoleKind;
+use guideway::train::presets::{quarter_car, sprung_mass};
+use guideway::train::rigid_run::{RigidRun, RigidRunOptions, Smooth};
 use guideway::train::sml::{sml_train, SmlParams};
 use guideway::train::train::{MagnetSystemSpec, Train};
 
+const G: f64 = 9.81;
+
 #[test]
-fn sml_statics_print() {
-    let spec = sml_train(2, &SmlParams::default());
-    let t = Train::build(&spec, &MagnetSystemSpec::default()).unwrap();
-    println!("dofs {} poles {} {:?}", t.n_dofs(), t.n_poles(), t.statics);
+fn every_sml_levitation_pole_carries_its_share() {
+    let p = SmlParams::default();
+    let cars = 5;
+    let t = Train::build(&sml_train(cars, &p), &MagnetSystemSpec::default()).unwrap();
+    let s = &t.statics;
+    let per_vehicle =
+        p.car_mass + 4.0 * p.bogie_mass + 16.0 * p.rocker_mass + 16.0 * p.lev_magnet_mass;
+    assert!((per_vehicle - 55208.0).abs() < 1e-9);
+    let weight = cars as f64 * per_vehicle * G;
+    assert!((s.supported_weight - weight).abs() < 1e-9 * weight);
+    assert!((s.total_levitation_force - weight).abs() < 1e-9 * weight);
+    assert_eq!(s.levitation_poles, 192 * cars);
+    // Share per pole = 55208 g / 192 = 2820.8 N, 0.39 % above P0 = 2809.7 N
+    // (192 P0 / g = 54991 kg). Every pole within 0.5 % of the share.
+    let share = per_vehicle * G / 192.0;
+    assert!((share / 2809.7 - 1.0 - 0.00395).abs() < 1e-4);
+    assert!(
+        (s.min_pole_force / share - 1.0).abs() < 5e-3
+            && (s.max_pole_force / share - 1.0).abs() < 5e-3
+    );
+    // The current follows the load: i0 = h0 sqrt(F/K0) ≈ 17.55 A.
+    assert!((s.mean_pole_current - 0.010 * (share / 9.161e-4).sqrt()).abs() < 1e-3);
+    assert!(s.residual < 1e-12);
+    // Guidance magnets (no vertical DOF) are not carried by the poles.
+    assert!((s.unsupported_weight - cars as f64 * 16.0 * p.guid_magnet_mass * G).abs() < 1e-6);
+    // Guidance poles: bias = the levitation values, left and right opposed, net zero.
+    let mut net_y = 0.0;
+    for (k, pole) in t.poles.iter().enumerate() {
+        if pole.kind == PoleKind::Guidance {
+            let f = t.bank.f0[k] / pole.size;
+            assert!((f / 2808.76 - 1.0).abs() < 1e-3, "guidance pole {k}: {f}");
+            net_y += t.bank.f0[k] * pole.direction[1];
+            assert_eq!(pole.direction[1], -pole.side.sign());
+        }
+    }
+    assert!(net_y.abs() < 1e-6);
+    // Air springs carry (part of) the car body weight as preload.
+    let air: f64 = t
+        .model
+        .springs
+        .iter()
+        .zip(&t.spring_preload)
+        .filter(|(s, _)| s.name.contains("car_z"))
+        .map(|(_, f)| *f)
+        .sum();
+    assert!(
+        (air.abs() - cars as f64 * p.car_mass * G).abs() < 1e-6 * air.abs(),
+        "car springs carry {air}"
+    );
+}
+
+#[test]
+fn sml_train_at_rest_stays_at_rest() {
+    let mut t = Train::build(
+        &sml_train(1, &SmlParams::default()),
+        &MagnetSystemSpec::default(),
+    )
+    .unwrap();
+    let mut run = RigidRun::new(
+        &mut t,
+        Smooth,
+        RigidRunOptions {
+            dt: 2e-4,
+            speed: 120.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    run.run(250, |_| {}).unwrap();
+    let umax = run
+        .train
+        .state()
+        .u
+        .iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(umax < 1e-12, "start transient {umax}");
+    let gmax = run
+        .train
+        .bank
+        .gap
+        .iter()
+        .fold(0.0f64, |m, h| m.max((h - 0.010).abs()));
+    assert!(gmax < 1e-12);
+}
+
+#[test]
+fn small_vehicles_carry_their_weight() {
+    let t = Train::build(
+        &quarter_car(4000.0, 603.0, 2e6, 5e3, 12),
+        &MagnetSystemSpec::default(),
+    )
+    .unwrap();
+    let total: f64 = t.bank.f0.iter().sum();
+    assert!((total - 4603.0 * G).abs() < 1e-9 * total);
+    let t = Train::build(
+        &sprung_mass(1e4, 1e3, 1e6, 0.0, 1e9),
+        &MagnetSystemSpec::default(),
+    )
+    .unwrap();
+    assert!((t.bank.f0[0] - 1.1e4 * G).abs() < 1e-6);
+    assert_eq!(t.poles[0].side, Side::Left);
 }

@@ -14,6 +14,9 @@ use serde::{Deserialize, Serialize};
 
 type C64 = Complex<f64>;
 
+/// Kinetic share below which a mode is a coil (electrical) mode.
+pub const COIL_SHARE: f64 = 0.01;
+
 /// One eigenvalue (of a conjugate pair, Im ≥ 0) and what moves in it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mode {
@@ -33,7 +36,8 @@ pub struct Mode {
     pub component: String,
     /// Readable label, e.g. "car bounce", "lev_magnet z", "coil".
     pub label: String,
-    /// Share of the mode's energy in mechanical motion (the rest in the coils).
+    /// Kinetic energy / (kinetic + coil magnetic energy) of the mode; below
+    /// [`COIL_SHARE`] the mode is labelled "coil".
     pub mechanical_share: f64,
 }
 
@@ -222,7 +226,9 @@ fn classify(train: &Train, layout: &StateLayout, lam: C64, x: &[C64]) -> Mode {
         label: "coil".into(),
         mechanical_share: share,
     };
-    if coil > mech || mech == 0.0 {
+    // Magnet-suspended modes store most of their energy in the coils (the suspension's
+    // "spring" is magnetic), so only modes with almost no motion count as coil modes.
+    if share < COIL_SHARE || mech == 0.0 {
         return mode;
     }
     let mut groups: Vec<(String, f64)> = Vec::new();

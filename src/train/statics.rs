@@ -2,12 +2,12 @@
 //!
 //! The start state is u = 0 with every gap at h0. The pole force distribution is the
 //! rigid-gap limit: each pole is a very stiff support (stiffness `support` × σ) while the
-//! bodies settle on their springs under gravity and the guidance bias forces; contacts
-//! use their own stiffness. With K_aug = K + Σ k_p g_p g_pᵀ and f = f_grav + Σ_bias g F,
-//! K_aug u_s = f gives the pole forces F_p = bias_p − k_p g_p·u_s. The settlement u_s is
-//! then absorbed as spring preload: the train equation becomes
-//! M ü + C u̇ + K u = f_static + Gᵀ F with f_static = f_grav − K u_s, which holds exactly
-//! at u = 0 with F = F_p. Each pole's static current follows from its own load.
+//! bodies settle on their springs under gravity; contacts use their own stiffness. With
+//! K_aug = K + Σ k_p g_p g_pᵀ, K_aug u_s = f_grav gives the reactions R_p = −k_p g_p·u_s
+//! and the pole forces F_p = bias_p + R_p (bias: the guidance pairs, self-equilibrated,
+//! carried by the springs alone). Settlement and bias are absorbed as spring preload:
+//! M ü + C u̇ + K u = f_static + Gᵀ F with f_static = f_grav − K u_s − Gᵀ bias, which holds
+//! exactly at u = 0 with F = F_p. Each pole's static current follows from its own load.
 
 use crate::train::error::{TrainError, TrainResult};
 use crate::train::multibody::MultibodyModel;
@@ -55,19 +55,22 @@ pub fn solve_statics(
 ) -> TrainResult<StaticSolution> {
     let n = model.n_dofs();
     let mut kaug = model.stiffness.clone();
-    let mut f = model.gravity_load.clone();
+    let mut fbias = DVector::zeros(n);
     for (p, row) in rows.iter().enumerate() {
         for &(i, a) in &row.entries {
-            f[i] += a * bias[p];
+            fbias[i] += a * bias[p];
             for &(j, b) in &row.entries {
-                kaug[(i, j)] += support[p] * a * b;
+                kaug[(i, j)] += support[p] * (a * b);
             }
         }
     }
     let chol = kaug.clone().cholesky().ok_or_else(|| {
-        TrainError::NotSupported(format!("stiffness with pole supports is singular for {n} DOFs; a body or rotation is held by nothing"))
+        TrainError::NotSupported(format!(
+            "stiffness with pole supports is singular for {n} DOFs; a body or rotation is held by nothing"
+        ))
     })?;
-    let us = chol.solve(&f);
+    // Gravity settles on the (stiff) pole supports ...
+    let us = chol.solve(&model.gravity_load);
     if us.iter().any(|x| !x.is_finite()) {
         return Err(TrainError::NotSupported(
             "static solution is not finite".into(),
@@ -84,11 +87,22 @@ pub fn solve_statics(
             });
         }
     }
-    let f_static: DVector<f64> = &model.gravity_load - &model.stiffness * &us;
+    // ... while the bias forces (opposed guidance pairs, self-equilibrated) go through the
+    // springs only: supports would otherwise absorb them locally.
+    let f_static: DVector<f64> = &model.gravity_load - &model.stiffness * &us - &fbias;
+    let mut settle = us.clone();
+    if fbias.amax() > 0.0 {
+        // Pseudo-inverse solution K u_b = f_bias (f_bias ⟂ rigid-body modes), regularised.
+        let eps = 1e-10 * model.stiffness.diagonal().amax().max(1.0);
+        let reg = &model.stiffness + DMatrix::<f64>::identity(n, n) * eps;
+        if let Some(c) = reg.cholesky() {
+            settle += c.solve(&fbias);
+        }
+    }
     let spring_preload = model
         .springs
         .iter()
-        .map(|s| s.stiffness * s.row.dot(us.as_slice()))
+        .map(|s| s.stiffness * s.row.dot(settle.as_slice()))
         .collect();
     Ok(StaticSolution {
         pole_force,

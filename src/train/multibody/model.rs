@@ -354,7 +354,7 @@ fn add_outer(m: &mut DMatrix<f64>, row: &SparseRow, w: f64) {
     }
     for &(i, a) in &row.entries {
         for &(j, b) in &row.entries {
-            m[(i, j)] += w * a * b;
+            m[(i, j)] += w * (a * b); // a·b first: exactly symmetric
         }
     }
 }

@@ -30,7 +30,8 @@ pub struct BodySpec {
     /// Master body: the DOFs not listed in `dofs` follow the master rigidly, the reference
     /// point being a point of the master (a hinge). E.g. a rocker with `dofs = [Roll]`
     /// and `follows = frame` rolls freely about its pivot and otherwise moves with the
-    /// frame. The master must be defined earlier in the list.
+    /// frame. The master must be defined earlier in the list. Own DOFs are absolute
+    /// (a rocker's roll is its roll in the track frame, not relative to its frame).
     #[serde(default)]
     pub follows: Option<String>,
 }

@@ -1,0 +1,226 @@
+//! SML train on a rigid guideway: modes, nonlinear runs over irregularities, typed
+//! errors, momentum balance and time-step convergence.
+
+use guideway::track::alignment::Side;
+use guideway::train::error::TrainError;
+use guideway::train::modes::analyse;
+use guideway::train::multibody::Dof;
+use guideway::train::pole::PoleKind;
+use guideway::train::rigid_run::{RigidRun, RigidRunOptions};
+use guideway::train::sml::{sml_train, SmlParams};
+use guideway::train::train::{MagnetSystemSpec, Train};
+use std::f64::consts::PI;
+
+fn sml(cars: usize) -> Train {
+    Train::build(
+        &sml_train(cars, &SmlParams::default()),
+        &MagnetSystemSpec::default(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn sml_vehicle_modes_are_stable_and_classified() {
+    let t = sml(1);
+    let a = analyse(&t).unwrap();
+    assert!(
+        a.stability.stable && a.stability.warning.is_none(),
+        "{:?}",
+        a.stability
+    );
+    for label in [
+        "car bounce",
+        "car pitch",
+        "car roll",
+        "car lateral",
+        "car yaw",
+    ] {
+        let m = a
+            .modes
+            .iter()
+            .find(|m| m.label == label && m.frequency_hz > 0.5);
+        assert!(m.is_some(), "no oscillatory {label} mode");
+    }
+    // Car bounce, estimated by hand: per car-body point, k_ctz in series with the rocker's
+    // roll compliance seen at its 0.57 m arm (air spring at 0.54 m, lateral spring lever
+    // 0.5 m); then the corbel springs and the magnets' dynamic support (i0/h0)·Kd per pole
+    // (flux form, ω ≫ R0/L0), all in series under the car body mass.
+    let p = SmlParams::default();
+    let k_rot = p.k_az * p.h_t3 * p.h_t3 + p.k_cty * (p.v_b3 - p.v_b2).powi(2);
+    let k_arm = k_rot / (p.h_t2 * p.h_t2);
+    let k_point = 1.0 / (1.0 / p.k_ctz + 1.0 / k_arm);
+    let i0_h0 = (t.bank.f0[0] / 9.161e-4).sqrt();
+    let k =
+        1.0 / (1.0 / (16.0 * k_point) + 1.0 / (32.0 * p.k_bsz) + 1.0 / (192.0 * i0_h0 * 2000.0));
+    let f_est = (k / p.car_mass).sqrt() / (2.0 * PI);
+    let bounce = a
+        .modes
+        .iter()
+        .find(|m| m.label == "car bounce" && m.frequency_hz > 0.5)
+        .unwrap();
+    assert!(
+        (bounce.frequency_hz / f_est - 1.0).abs() < 0.03,
+        "bounce {} Hz vs estimate {f_est} Hz",
+        bounce.frequency_hz
+    );
+    assert!(bounce.damping_ratio > 0.0 && bounce.damping_ratio < 0.2);
+}
+
+fn irregularity(side: Side, s: f64) -> (f64, f64) {
+    // A few wavelengths between 0.5 and 60 m, independent on each side, 0.3 mm.
+    let ph = if side == Side::Left { 0.0 } else { 1.3 };
+    let mut dz = 0.0;
+    let mut dy = 0.0;
+    for (k, wl) in [60.0, 13.0, 3.7, 1.1, 0.52].iter().enumerate() {
+        let w = 2.0 * PI / wl;
+        dz += 0.3e-3 / (k as f64 + 1.0) * (w * s + ph + k as f64).sin();
+        dy += 0.2e-3 / (k as f64 + 1.0) * (w * s + 2.0 * ph + 0.5 * k as f64).cos();
+    }
+    (dy, dz)
+}
+
+/// Rigid heave of every body (own z DOFs = 1).
+fn heave_vector(t: &Train) -> Vec<f64> {
+    let mut r = vec![0.0; t.n_dofs()];
+    for b in &t.model.bodies {
+        for &(d, g) in &b.own {
+            if d == Dof::Z {
+                r[g] = 1.0;
+            }
+        }
+    }
+    r
+}
+
+#[test]
+fn irregular_run_balances_vertical_momentum() {
+    let mut t = sml(1);
+    let r = heave_vector(&t);
+    let weight = t.statics.supported_weight;
+    let dt = 1e-4;
+    let opts = RigidRunOptions {
+        dt,
+        speed: 430.0 / 3.6,
+        s0: 50.0,
+        ..Default::default()
+    };
+    let lev: Vec<usize> = (0..t.n_poles())
+        .filter(|&p| t.poles[p].kind == PoleKind::Levitation)
+        .collect();
+    let net = |t: &Train| lev.iter().map(|&p| t.forces()[p]).sum::<f64>() - weight;
+    let mut impulse = 0.0;
+    let mut prev = net(&t);
+    let mut run = RigidRun::new(&mut t, irregularity, opts).unwrap();
+    let mut max_it = 0;
+    let mut max_dev: f64 = 0.0;
+    for _ in 0..1500 {
+        let info = run.step().unwrap();
+        max_it = max_it.max(info.iterations);
+        let now = net(run.train);
+        impulse += 0.5 * dt * (prev + now);
+        prev = now;
+        max_dev = run
+            .train
+            .bank
+            .gap
+            .iter()
+            .fold(max_dev, |m, h| m.max((h - 0.010).abs()));
+    }
+    let mv: f64 = {
+        let v = &run.train.state().v;
+        let mut p = 0.0;
+        for i in 0..v.len() {
+            for j in 0..v.len() {
+                p += r[i] * run.train.model.mass[(i, j)] * v[j];
+            }
+        }
+        p
+    };
+    // Trapezoidal (Newmark) momentum balance of the rigid heave mode: M Δv = ∫ F dt.
+    let scale = lev.iter().map(|&p| run.train.forces()[p]).sum::<f64>() * 1500.0 * dt;
+    assert!(
+        (mv - impulse).abs() < 1e-9 * scale,
+        "momentum {mv} vs impulse {impulse}"
+    );
+    assert!(max_it <= 6, "iterations {max_it}");
+    assert!(max_dev > 1e-5 && max_dev < 2e-3, "gap deviation {max_dev}");
+}
+
+#[test]
+fn halving_the_step_converges() {
+    let hist = |dt: f64| {
+        let mut t = sml(1);
+        let opts = RigidRunOptions {
+            dt,
+            speed: 430.0 / 3.6,
+            s0: 50.0,
+            ..Default::default()
+        };
+        let mut run = RigidRun::new(&mut t, irregularity, opts).unwrap();
+        let steps = (0.08 / dt).round() as usize;
+        let mut out = Vec::new();
+        let every = steps / 8;
+        for k in 1..=steps {
+            run.step().unwrap();
+            if k % every == 0 {
+                out.push(run.train.bank.gap[100] - 0.010);
+            }
+        }
+        out
+    };
+    let a = hist(2e-4);
+    let b = hist(1e-4);
+    let c = hist(5e-5);
+    let amp = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let e1 = a
+        .iter()
+        .zip(&c)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    let e2 = b
+        .iter()
+        .zip(&c)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    // Second order: the error drops ~4x (exact 5x for the 2e-4/1e-4 pair vs 5e-5 ref).
+    assert!(e2 < 0.01 * amp, "dt=1e-4 error {e2} vs amplitude {amp}");
+    assert!(e1 > 2.5 * e2, "no second-order convergence: {e1} vs {e2}");
+}
+
+#[test]
+fn a_closing_gap_is_a_typed_error_with_time_and_pole() {
+    let mut t = sml(1);
+    let v = 100.0;
+    // The rail (above the levitation magnets) drops 12 mm from s = 30 m on: more than the
+    // 10 mm gap, so the first pole to get there closes its gap.
+    let step = |_side: Side, s: f64| (0.0, if s > 30.0 { -0.012 } else { 0.0 });
+    let front = t
+        .poles
+        .iter()
+        .map(|p| p.x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let opts = RigidRunOptions {
+        dt: 1e-4,
+        speed: v,
+        s0: 0.0,
+        ..Default::default()
+    };
+    let mut run = RigidRun::new(&mut t, step, opts).unwrap();
+    let err = loop {
+        if let Err(e) = run.step() {
+            break e;
+        }
+    };
+    match err {
+        TrainError::GapClosed {
+            time, pole, gap, ..
+        } => {
+            let p = &run.train.poles[pole];
+            assert_eq!(p.kind, PoleKind::Levitation);
+            assert!(gap <= 0.0);
+            // The front pole reaches s = 30 m at t = (30 − x_front)/v.
+            assert!((time - (30.0 - front) / v).abs() < 2e-4, "time {time}");
+        }
+        e => panic!("expected GapClosed, got {e}"),
+    }
+}
