@@ -9,7 +9,7 @@ use crate::train::control::ControlLaw;
 use crate::train::magnet::ElectromagnetSpec;
 
 /// A controller and the contiguous poles it drives.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 pub struct Channel {
     pub start: usize,
     pub end: usize,
@@ -54,6 +54,14 @@ pub struct ForceBank {
     pub gap_t: Vec<f64>,
     pub rate_t: Vec<f64>,
     pub integral_t: Vec<f64>,
+    /// Channel mean gap error at t_n (for the trapezoidal integral).
+    pub chan_error: Vec<f64>,
+    pub chan_error_t: Vec<f64>,
+    // per-pole constants: σR0, 1/(2σK0), 1/(4σK0)
+    res: Vec<f64>,
+    inv_2k: Vec<f64>,
+    inv_4k: Vec<f64>,
+    contacts: Vec<usize>,
 }
 
 impl ForceBank {
@@ -79,7 +87,19 @@ impl ForceBank {
             }
         }
         let nc = channels.len();
+        let res = size.iter().map(|s| s * em.r0).collect();
+        let inv_2k = size.iter().map(|s| 1.0 / (2.0 * s * em.k0)).collect();
+        let inv_4k = size.iter().map(|s| 1.0 / (4.0 * s * em.k0)).collect();
+        let contacts = (0..n)
+            .filter(|&p| matches!(law[p], ElementLaw::Contact { .. }))
+            .collect();
         ForceBank {
+            res,
+            inv_2k,
+            inv_4k,
+            contacts,
+            chan_error: vec![0.0; nc],
+            chan_error_t: vec![0.0; nc],
             em,
             law,
             channels,
@@ -143,43 +163,45 @@ impl ForceBank {
     pub fn update(&mut self, dt: f64, gap: &[f64], rate: &[f64]) {
         self.gap_t.copy_from_slice(gap);
         self.rate_t.copy_from_slice(rate);
-        let em = self.em;
+        let half = 0.5 * dt;
         for ci in 0..self.channels.len() {
-            let ch = self.channels[ci].clone();
-            let (e0, _, _) = self.channel_means(&ch, &self.gap, &self.rate, &self.current);
+            let ch = self.channels[ci];
             // The current feedback (LQR) uses the latest trial current: the coupled
             // iteration converges it to the implicit value.
             let (e1, ed1, di1) = self.channel_means(&ch, gap, rate, &self.current_t);
-            let z1 = self.integral[ci] + 0.5 * dt * (e0 + e1);
+            self.chan_error_t[ci] = e1;
+            let z1 = self.integral[ci] + half * (self.chan_error[ci] + e1);
             self.integral_t[ci] = z1;
             let out = Self::law_output(&ch.law, e1, ed1, di1, z1);
-            for p in ch.start..ch.end {
-                let s = self.size[p];
-                let h = gap[p];
-                match ch.law {
-                    ControlLaw::Voltage { .. } => {
-                        let r = s * em.r0;
-                        let v1 = self.v0[p] + s * out;
+            match ch.law {
+                ControlLaw::Voltage { .. } => {
+                    for p in ch.start..ch.end {
+                        let h = gap[p];
+                        let r = self.res[p];
+                        let v1 = self.v0[p] + self.size[p] * out;
                         let rhs =
-                            self.flux[p] + 0.5 * dt * (self.voltage[p] - r * self.current[p] + v1);
-                        let lam = rhs / (1.0 + 0.5 * dt * r * h / (2.0 * s * em.k0));
+                            self.flux[p] + half * (self.voltage[p] - r * self.current[p] + v1);
+                        let lam = rhs / (1.0 + half * r * h * self.inv_2k[p]);
                         self.flux_t[p] = lam;
-                        self.current_t[p] = em.current(s, lam, h);
+                        self.current_t[p] = lam * h * self.inv_2k[p];
                         self.voltage_t[p] = v1;
-                        self.force_t[p] = em.force_from_flux(s, lam);
+                        self.force_t[p] = lam * lam * self.inv_4k[p];
                     }
-                    ControlLaw::Current { .. } => {
+                }
+                ControlLaw::Current { .. } => {
+                    for p in ch.start..ch.end {
+                        let h = gap[p];
                         let i1 = self.i0[p] + out;
-                        let lam = em.flux(s, i1, h);
-                        self.voltage_t[p] = s * em.r0 * i1 + (lam - self.flux[p]) / dt;
+                        let lam = i1 / (h * self.inv_2k[p]);
+                        self.voltage_t[p] = self.res[p] * i1 + (lam - self.flux[p]) / dt;
                         self.flux_t[p] = lam;
                         self.current_t[p] = i1;
-                        self.force_t[p] = em.force(s, i1, h);
+                        self.force_t[p] = lam * lam * self.inv_4k[p];
                     }
                 }
             }
         }
-        for p in 0..self.law.len() {
+        for &p in &self.contacts {
             if let ElementLaw::Contact { stiffness, damping } = self.law[p] {
                 self.force_t[p] = self.f0[p] + stiffness * gap[p] + damping * rate[p];
             }
@@ -195,6 +217,7 @@ impl ForceBank {
         std::mem::swap(&mut self.gap, &mut self.gap_t);
         std::mem::swap(&mut self.rate, &mut self.rate_t);
         std::mem::swap(&mut self.integral, &mut self.integral_t);
+        std::mem::swap(&mut self.chan_error, &mut self.chan_error_t);
         // Start the next iteration from the accepted values.
         self.current_t.copy_from_slice(&self.current);
         self.force_t.copy_from_slice(&self.force);
@@ -209,13 +232,14 @@ impl ForceBank {
         self.rate.copy_from_slice(rate);
         self.integral.iter_mut().for_each(|z| *z = 0.0);
         for ci in 0..self.channels.len() {
-            let ch = self.channels[ci].clone();
+            let ch = self.channels[ci];
             for p in ch.start..ch.end {
                 let s = self.size[p];
                 self.flux[p] = em.flux(s, self.i0[p], em.h0);
                 self.current[p] = em.current(s, self.flux[p], gap[p]);
             }
             let (e, ed, di) = self.channel_means(&ch, gap, rate, &self.current);
+            self.chan_error[ci] = e;
             let out = Self::law_output(&ch.law, e, ed, di, 0.0);
             for p in ch.start..ch.end {
                 let s = self.size[p];

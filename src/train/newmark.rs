@@ -88,7 +88,7 @@ impl Newmark {
     }
 
     /// Trial state at t + dt for the extra generalised load `extra` (e.g. pole forces).
-    pub fn solve(&self, s: &BodyState, extra: &[f64], out: &mut BodyState) {
+    pub fn solve(&mut self, s: &BodyState, extra: &[f64], out: &mut BodyState) {
         let [a0, _, a2, a3, _, _] = self.c;
         for i in 0..s.u.len() {
             out.u[i] = self.rhs_base[i] + extra[i];

@@ -53,7 +53,7 @@ impl Default for RigidRunOptions {
             dt: 1e-4,
             speed: 0.0,
             s0: 0.0,
-            tolerance: 1e-12,
+            tolerance: 1e-10,
             max_iterations: 50,
         }
     }
@@ -78,6 +78,7 @@ pub struct RigidRun<'a, I: Irregularity> {
     gaps_prev: Vec<f64>,
     rates: Vec<f64>,
     forces: Vec<f64>,
+    forces_prev: Vec<f64>,
 }
 
 impl<'a, I: Irregularity> RigidRun<'a, I> {
@@ -107,6 +108,7 @@ impl<'a, I: Irregularity> RigidRun<'a, I> {
             gaps_prev: vec![0.0; np],
             rates: vec![0.0; np],
             forces: vec![0.0; np],
+            forces_prev: train.forces().to_vec(),
             train,
         };
         let t0 = run.train.time();
@@ -138,7 +140,15 @@ impl<'a, I: Irregularity> RigidRun<'a, I> {
             self.rail_rate[p] = (self.rail[p] - self.rail_prev[p]) / dt;
         }
         self.train.begin_step()?;
-        self.forces.copy_from_slice(self.train.forces());
+        // Predictor: linear extrapolation of the pole forces.
+        for ((f, &now), &before) in self
+            .forces
+            .iter_mut()
+            .zip(self.train.forces())
+            .zip(&self.forces_prev)
+        {
+            *f = 2.0 * now - before;
+        }
         let mut residual = f64::INFINITY;
         let mut it = 0;
         while it < self.opts.max_iterations {
@@ -172,6 +182,7 @@ impl<'a, I: Irregularity> RigidRun<'a, I> {
                 residual,
             });
         }
+        self.forces_prev.copy_from_slice(self.train.forces());
         self.train.commit_step();
         self.rail_prev.copy_from_slice(&self.rail);
         Ok(StepInfo {

@@ -396,7 +396,7 @@ impl Train {
     /// Trial body state at t + dt for the pole forces `forces` (one per pole).
     pub fn solve_bodies(&mut self, forces: &[f64]) {
         self.gt.mul_into(forces, &mut self.gen_force);
-        if let Some(integ) = &self.integrator {
+        if let Some(integ) = &mut self.integrator {
             integ.solve(&self.state, &self.gen_force, &mut self.trial);
         }
     }
