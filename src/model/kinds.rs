@@ -296,7 +296,7 @@ const VIADUCT_KEYS: &[KeySpec] = &[
     choice("damping", &["rayleigh", "source"], Def::Word("rayleigh"), "Rayleigh from (zeta, f1, f2), or the source's printed alpha = 0.2368, beta = 8.8e-5"),
     int("elements", 4, 1, 64, "girder elements per functional unit (mesh density)"),
     num("cutoff", F, "Hz", Def::Num(1000.0), 1.0, INF, "modal cut-off frequency"),
-    choice("method", &["modal", "direct"], Def::Word("modal"), "time integration: modal superposition or direct implicit"),
+    choice("method", &["direct", "modal"], Def::Word("direct"), "time integration: direct implicit Newmark (sparse Cholesky, factored once) or modal superposition with static correction"),
 ];
 
 const ROUTE_KEYS: &[KeySpec] = &[

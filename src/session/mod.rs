@@ -57,6 +57,11 @@ pub struct Session {
     pub progress: Box<dyn Progress>,
     /// Nesting depth of `source`, to stop runaway recursion.
     depth: usize,
+    /// Set by a command that fails but must keep what it computed (a run stopped by a
+    /// gap closure keeps its channels up to that time).
+    pub keep_on_error: bool,
+    /// The simulation `run for` and `step` continue, with the model it was built from.
+    pub active_run: Option<commands::run::ActiveRun>,
     /// The file being executed, for messages.
     file: String,
 }
@@ -79,6 +84,8 @@ impl Session {
             progress: Box::new(NoProgress),
             depth: 0,
             file: "<input>".into(),
+            keep_on_error: false,
+            active_run: None,
         }
     }
 
@@ -120,8 +127,9 @@ impl Session {
         let cmd = parse_command(line).map_err(CommandError::from)?;
         let snapshot = self.state.clone();
         self.cancel.reset();
+        self.keep_on_error = false;
         let result = commands::dispatch(self, &cmd, line, out);
-        if result.is_err() {
+        if result.is_err() && !self.keep_on_error {
             self.state = snapshot;
         }
         result

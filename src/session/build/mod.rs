@@ -4,6 +4,8 @@
 
 pub mod irregularity;
 pub mod route;
+pub mod train;
+pub mod viaduct;
 
 use crate::lang::CommandError;
 use crate::model::Object;

@@ -5,6 +5,7 @@ mod files;
 mod objects;
 mod plotting;
 mod query;
+pub mod run;
 mod signal;
 mod track;
 
@@ -144,7 +145,7 @@ pub static CORE: &[CommandSpec] = &[
 ];
 
 /// Every command table.
-pub static GROUPS: &[&[CommandSpec]] = &[CORE, track::SPECS];
+pub static GROUPS: &[&[CommandSpec]] = &[CORE, track::SPECS, run::SPECS];
 
 /// Every command, in table order.
 pub fn all() -> impl Iterator<Item = &'static CommandSpec> {

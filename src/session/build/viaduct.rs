@@ -1,0 +1,149 @@
+//! Viaduct objects → viaduct specs and steppers.
+
+use crate::lang::CommandError;
+use crate::model::Object;
+use crate::track::Alignment;
+use crate::viaduct::modal::ModeTarget;
+use crate::viaduct::modal_stepper::{ModalOptions, ModalStepper};
+use crate::viaduct::newmark_direct::DirectNewmark;
+use crate::viaduct::spec::{
+    BearingSpec, ElasticBearings, GirderSpec, PierSpec, RailSpec, RailUnits,
+};
+use crate::viaduct::stepper::{StepOptions, Stepper};
+use crate::viaduct::{BeamSection, DampingSpec, Viaduct, ViaductSpec};
+use std::sync::Arc;
+
+/// SML functional-unit length: spans are meshed per unit.
+const UNIT: f64 = 3.096;
+
+fn err(o: &Object, msg: impl std::fmt::Display) -> CommandError {
+    CommandError::new(format!("viaduct {}: {msg}", o.name)).hint(format!(
+        "show {} lists its keys; help viaduct explains them",
+        o.name
+    ))
+}
+
+fn girder(o: &Object) -> Result<GirderSpec, CommandError> {
+    Ok(match o.word("girder").as_deref() {
+        Some("sml-light") => GirderSpec::SmlLight,
+        Some("user") => {
+            let base = BeamSection::sml_girder();
+            let (e, g, rho) = (
+                o.f64("e").unwrap_or(base.e),
+                o.f64("g").unwrap_or(base.g),
+                o.f64("density").unwrap_or(base.rho),
+            );
+            // Either a full section, or mass per length and EI (the rest scaled from SML).
+            let section = match (o.f64("area"), o.f64("iy"), o.f64("mass"), o.f64("ei")) {
+                (Some(area), Some(iy), _, _) => BeamSection {
+                    e,
+                    g,
+                    rho,
+                    area,
+                    iy,
+                    iz: o.f64("iz").unwrap_or(base.iz * iy / base.iy),
+                    j: o.f64("j").unwrap_or(base.j * iy / base.iy),
+                    ..base
+                },
+                (_, _, Some(m), Some(ei)) => BeamSection {
+                    e,
+                    g,
+                    rho: m / base.area,
+                    iy: ei / e,
+                    iz: o.f64("iz").unwrap_or(base.iz * (ei / e) / base.iy),
+                    j: o.f64("j").unwrap_or(base.j * (ei / e) / base.iy),
+                    ..base
+                },
+                _ => return Err(err(o, "girder=user needs area= and iy= (or mass= and ei=)")),
+            };
+            GirderSpec::Section(section)
+        }
+        _ => GirderSpec::Sml,
+    })
+}
+
+/// The viaduct spec of an object.
+pub fn spec(o: &Object) -> Result<ViaductSpec, CommandError> {
+    let spans = o.value("spans").and_then(|v| v.as_f64()).unwrap_or(5.0) as usize;
+    let span = o.f64("span").unwrap_or(24.768);
+    let units = (span / UNIT).round().max(1.0);
+    let elements = o.value("elements").and_then(|v| v.as_f64()).unwrap_or(4.0) as usize;
+    let g = girder(o)?;
+    let mut s = if o.word("model").as_deref() == Some("simply-supported") {
+        ViaductSpec::simply_supported(spans, span, g)
+    } else {
+        let mut s = ViaductSpec::sml(spans);
+        s.span_length = span;
+        s.girder = g;
+        s.rails = match o.word("rails").as_deref() {
+            Some("none") => RailSpec::None,
+            _ => RailSpec::Units(RailUnits::sml()),
+        };
+        s.bearings = match o.word("bearings").as_deref() {
+            Some("rigid") => BearingSpec::Rigid,
+            _ => BearingSpec::Elastic(ElasticBearings::sml()),
+        };
+        let h = o.f64("piers").unwrap_or(10.0);
+        s.piers = if h > 0.0 {
+            match s.piers {
+                PierSpec::Concrete {
+                    width,
+                    depth,
+                    elements,
+                    ..
+                } => PierSpec::Concrete {
+                    height: h,
+                    width,
+                    depth,
+                    elements,
+                },
+                PierSpec::None => PierSpec::Concrete {
+                    height: h,
+                    width: 1.8,
+                    depth: 1.8,
+                    elements: 4,
+                },
+            }
+        } else {
+            PierSpec::None
+        };
+        s
+    };
+    s.start = o.f64("start").unwrap_or(0.0);
+    s.girder_elements = (elements as f64 * units) as usize;
+    s.damping = match o.word("damping").as_deref() {
+        Some("source") => DampingSpec::sml_printed(),
+        _ => DampingSpec::Rayleigh {
+            zeta: o.f64("zeta").unwrap_or(0.02),
+            f1: o.f64("f1").unwrap_or(6.0),
+            f2: o.f64("f2").unwrap_or(500.0),
+        },
+    };
+    s.validate().map_err(|e| err(o, e))?;
+    Ok(s)
+}
+
+/// Build the viaduct of an object along an alignment.
+pub fn build(o: &Object, route: &dyn Alignment) -> Result<Arc<Viaduct>, CommandError> {
+    let s = spec(o)?;
+    Viaduct::build(&s, route)
+        .map(Arc::new)
+        .map_err(|e| err(o, e))
+}
+
+/// The time stepper the object asks for (modal with its cut-off, or direct).
+pub fn stepper(o: &Object, v: Arc<Viaduct>, dt: f64) -> Result<Box<dyn Stepper>, CommandError> {
+    let step = StepOptions::new(dt);
+    Ok(match o.word("method").as_deref() {
+        Some("direct") => Box::new(DirectNewmark::new(v, step).map_err(|e| err(o, e))?),
+        _ => {
+            let cutoff = o.f64("cutoff").unwrap_or(1000.0);
+            let opts = ModalOptions {
+                step,
+                cutoff: ModeTarget::Below(cutoff),
+                static_correction: true,
+            };
+            Box::new(ModalStepper::new(v, opts).map_err(|e| err(o, e))?)
+        }
+    })
+}

@@ -1,0 +1,358 @@
+//! `run`, `run for T`, `step N`: build the coupled simulation from the model and advance
+//! it. The simulation stays alive between commands so a run can be paused, inspected and
+//! continued; it is rebuilt when the model has changed.
+
+use super::super::build;
+use super::super::{format, Fail, OutLine, Session};
+use super::args::{number_of, Args};
+use super::CommandSpec;
+use crate::lang::ast::{Command, Value};
+use crate::lang::units::Dim;
+use crate::lang::{parse_value, CommandError};
+use crate::model::{Kind, Model, Object};
+use crate::run_control::RunControl;
+use crate::sim::channels::{resolve, PathSeg};
+use crate::sim::{ChannelDef, Coupling, SimError, SimOptions, Simulation};
+use crate::track::{IrregularityField, Route, RouteSpec};
+
+pub static SPECS: &[CommandSpec] = &[
+    CommandSpec {
+        name: "run",
+        synopsis: "run [for T]",
+        help: "Run the coupled train-viaduct simulation of the active train, route, viaduct, irregularity and solver settings: from the static equilibrium on the rigid approach until the train has left the modelled spans (or for the solver's duration). 'run for T' advances the current run by T (starting one if needed). Ctrl-C stops at the current step and keeps what was computed. Probed channels (probe …) are recorded; without probes a default set is.",
+        example: "run",
+        run: run,
+    },
+    CommandSpec {
+        name: "step",
+        synopsis: "step N",
+        help: "Advance the current run by N time steps (starting one if needed), then inspect it with print/plot and continue with step or run for.",
+        example: "step 200",
+        run: step,
+    },
+];
+
+/// A simulation in progress and the model it was built from.
+pub struct ActiveRun {
+    pub sim: Simulation,
+    pub model: Model,
+    pub t_end: f64,
+}
+
+/// Front of the SML train ahead of car 1's centre, m (half a vehicle).
+fn front_offset(train: &crate::train::train::Train) -> (f64, f64) {
+    let xs = train.poles.iter().map(|p| p.x);
+    let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    (lo, hi)
+}
+
+fn need<'a>(model: &'a Model, kind: Kind) -> Result<&'a Object, CommandError> {
+    model.active(kind).ok_or_else(|| {
+        CommandError::new(format!("no {kind} is defined")).hint(format!(
+            "define one (help {kind}) or load a preset: preset sml"
+        ))
+    })
+}
+
+fn channel_defs(
+    model: &Model,
+    train: &crate::train::train::Train,
+    viaduct: Option<&crate::viaduct::Viaduct>,
+    spans: usize,
+    cars: usize,
+) -> Result<Vec<ChannelDef>, CommandError> {
+    let mut names: Vec<String> = model.probes.iter().map(|p| p.channel.clone()).collect();
+    if names.is_empty() {
+        for c in 1..=cars {
+            names.extend(["az", "ay", "roll_rate", "uz"].map(|q| format!("car[{c}].{q}")));
+        }
+        if viaduct.is_some() {
+            for n in 1..=spans {
+                names.extend(["uz", "az"].map(|q| format!("girder[{n}].mid.{q}")));
+            }
+        }
+        names.extend(["gap", "force"].map(|q| format!("magnet[4].lev.left.{q}")));
+    }
+    names
+        .iter()
+        .map(|n| {
+            parse_channel(n).and_then(|segs| {
+                resolve(n, &segs, train, viaduct).map_err(|e| {
+                    CommandError::new(e).hint("help channels; probe remove CHANNEL drops a probe")
+                })
+            })
+        })
+        .collect()
+}
+
+/// A channel name → path segments with numeric indices.
+fn parse_channel(name: &str) -> Result<Vec<PathSeg>, CommandError> {
+    let v = parse_value(name)
+        .map_err(|e| CommandError::new(format!("bad channel '{name}': {}", e.message)))?;
+    let Value::Path(p) = v.node else {
+        return Err(CommandError::new(format!("bad channel '{name}'")));
+    };
+    p.segments
+        .iter()
+        .map(|s| {
+            let index = s
+                .index
+                .iter()
+                .map(|i| match &i.node {
+                    Value::Number(n) if n.integer => Ok(n.si as i64),
+                    _ => Err(CommandError::new(format!(
+                        "'{name}': indices are whole numbers"
+                    ))),
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let arg = match s.call.as_deref() {
+                Some([a]) => Some(number_of(a, Dim::LENGTH, "at")?),
+                Some(_) => {
+                    return Err(CommandError::new(format!(
+                        "'{name}': at() takes one length"
+                    )))
+                }
+                None => None,
+            };
+            Ok(PathSeg {
+                name: s.name.clone(),
+                index,
+                arg,
+            })
+        })
+        .collect()
+}
+
+/// Build a fresh simulation from the model.
+fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
+    let t_obj = need(model, Kind::Train)?;
+    let solver = model.get(crate::model::SOLVER);
+    let sget = |k: &str| solver.and_then(|s| s.value(k));
+    let sf = |k: &str, d: f64| sget(k).and_then(|v| v.as_f64()).unwrap_or(d);
+    let coupling = match sget("coupling")
+        .and_then(|v| v.as_word().map(str::to_string))
+        .as_deref()
+    {
+        Some("rigid") => Coupling::Rigid,
+        Some("moving-force") => Coupling::MovingForce,
+        _ => Coupling::Flexible,
+    };
+    if sget("method")
+        .and_then(|v| v.as_word().map(str::to_string))
+        .is_some_and(|m| m != "newmark")
+    {
+        return Err(CommandError::new(
+            "only method=newmark is available in this version of the coupled solver",
+        )
+        .hint("solver method=newmark"));
+    }
+    let train = build::train::build(model, t_obj)?;
+    let cars = t_obj.value("cars").and_then(|v| v.as_f64()).unwrap_or(5.0) as usize;
+    let v = t_obj.f64("speed").unwrap_or(0.0);
+    let accel = t_obj.f64("accel").unwrap_or(0.0);
+    let viaduct_obj = if coupling == Coupling::Rigid {
+        None
+    } else {
+        Some(need(model, Kind::Viaduct)?)
+    };
+    let route = match model.active(Kind::Route) {
+        Some(r) => build::route::build(r)?,
+        None => Route::build(&RouteSpec::new(crate::track::SML_GAUGE).straight(10_000.0))
+            .map_err(|e| CommandError::new(e.to_string()))?,
+    };
+    if let Some(r) = model.active(Kind::Route) {
+        if r.sections.iter().any(|s| s.clause != "straight") {
+            return Err(CommandError::new(format!("route {} is curved: this version of the coupled solver runs on straight track only", r.name))
+                .hint("trajectory coordinates for curves come with the curved-track solver; use a straight route, or geometry/pct curve for curve studies"));
+        }
+    }
+    let (x_min, x_max) = front_offset(&train);
+    let (span_start, span_end, spans) = match viaduct_obj {
+        Some(o) => {
+            let s = build::viaduct::spec(o)?;
+            (s.start, s.start + s.length(), s.spans)
+        }
+        None => (50.0, 50.0 + 5.0 * 24.768, 0),
+    };
+    let s_start = t_obj.f64("start").unwrap_or(span_start - x_max - 0.5);
+    if v <= 0.0 && sget("duration").is_none() {
+        return Err(
+            CommandError::new(format!("train {} has no speed", t_obj.name)).hint(format!(
+                "set {} speed=430 km/h, or give solver duration=…",
+                t_obj.name
+            )),
+        );
+    }
+    let t_end = match sget("duration").and_then(|d| d.as_f64()) {
+        Some(d) => d,
+        None => (span_end - x_min - s_start) / v.max(1e-9) + 0.1,
+    };
+    let dt = sf("dt", 1e-4);
+    let opts = SimOptions {
+        dt,
+        speed: v,
+        accel,
+        s_start,
+        tolerance: sf("tol", 1e-8) * 0.01,
+        max_iterations: sf("max_iter", 20.0) as usize,
+        coupling,
+        record_every: sf("record", 1.0) as usize,
+        ..SimOptions::default()
+    };
+    let viaduct = match viaduct_obj {
+        Some(o) => Some(build::viaduct::build(o, &route)?),
+        None => None,
+    };
+    let stepper = match (viaduct_obj, &viaduct) {
+        (Some(o), Some(vd)) => Some(build::viaduct::stepper(o, vd.clone(), dt)?),
+        _ => None,
+    };
+    let irregularity = match model.active(Kind::Irregularity) {
+        Some(o) => match build::irregularity::spec(o)? {
+            Some(spec) => {
+                let s_end = s_start + v * t_end + 0.5 * accel * t_end * t_end;
+                let (a, b) = (s_start + x_min - 1.0, s_end + x_max + 1.0);
+                Some(
+                    IrregularityField::build(&spec, a, b)
+                        .map_err(|e| CommandError::new(format!("irregularity {}: {e}", o.name)))?,
+                )
+            }
+            None => None,
+        },
+        None => None,
+    };
+    let channels = channel_defs(model, &train, viaduct.as_deref(), spans, cars)?;
+    let sim = Simulation::new(train, stepper, irregularity, opts, channels)
+        .map_err(|e| CommandError::new(e.to_string()))?;
+    Ok(ActiveRun {
+        sim,
+        model: model.clone(),
+        t_end,
+    })
+}
+
+/// The active run, rebuilt if the model changed since it was built.
+fn ensure_run(s: &mut Session, fresh: bool, out: &mut Vec<OutLine>) -> Result<(), CommandError> {
+    let stale = s
+        .active_run
+        .as_ref()
+        .is_none_or(|r| r.model != s.state.model);
+    if fresh || stale {
+        if s.active_run.is_some() && stale && !fresh {
+            out.push(OutLine::Info(
+                "the model changed: starting a new run".into(),
+            ));
+        }
+        s.active_run = Some(build_run(&s.state.model)?);
+    }
+    Ok(())
+}
+
+/// Advance the active run to `t_end`, keeping results on any stop.
+fn advance(s: &mut Session, t_end: f64, out: &mut Vec<OutLine>) -> Result<(), Fail> {
+    let cancel = s.cancel.clone();
+    let run = s.active_run.as_mut().expect("ensured");
+    let started = std::time::Instant::now();
+    let t0 = run.sim.time();
+    let mut control = RunControl {
+        cancel,
+        progress: s.progress.as_mut(),
+    };
+    let result = run.sim.run_until(t_end, &mut control);
+    let wall = started.elapsed().as_secs_f64();
+    let group = run.sim.snapshot();
+    let stats = run.sim.stats();
+    let t = run.sim.time();
+    s.state.channels.insert(group);
+    out.push(OutLine::Info(format!(
+        "t = {} s ({} simulated in {} s wall); coupling iterations per step: mean {}, max {}, residual ≤ {} m",
+        format::num(t),
+        format::num(t - t0),
+        format::num(wall),
+        format::num(stats.mean_iterations),
+        stats.max_iterations,
+        format::num(stats.max_residual)
+    )));
+    match result {
+        Ok(()) => Ok(()),
+        Err(SimError::Cancelled { time }) => {
+            out.push(OutLine::Warning(format!(
+                "run cancelled at t = {} s; the results so far are kept ('run for' continues)",
+                format::num(time)
+            )));
+            Ok(())
+        }
+        Err(e) => {
+            s.keep_on_error = true;
+            s.active_run = None;
+            Err(CommandError::new(format!("the run stopped: {e}"))
+                .hint("the channels up to that time are kept: plot or print them")
+                .into())
+        }
+    }
+}
+
+pub fn run(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let args = Args::new(cmd, &[])?;
+    let dur = match args.values.as_slice() {
+        [] => None,
+        [w, t] if w.node.word() == Some("for") => Some(number_of(t, Dim::TIME, "for")?),
+        [x, ..] => {
+            return Err(CommandError::at(x.span, "unexpected value")
+                .hint("run, or run for 0.5 s")
+                .into())
+        }
+    };
+    if s.dry_run {
+        build_run(&s.state.model)?;
+        return Ok(());
+    }
+    ensure_run(s, dur.is_none(), out)?;
+    let run = s.active_run.as_ref().expect("ensured");
+    let t_end = match dur {
+        Some(d) => run.sim.time() + d,
+        None => run.t_end,
+    };
+    advance(s, t_end, out)
+}
+
+pub fn step(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let args = Args::new(cmd, &[])?;
+    let n = match args.values.as_slice() {
+        [v] => match &v.node {
+            Value::Number(n) if n.integer && n.si >= 1.0 => n.si as usize,
+            _ => {
+                return Err(
+                    CommandError::at(v.span, "step takes a whole number of steps")
+                        .hint("step 200")
+                        .into(),
+                )
+            }
+        },
+        _ => {
+            return Err(CommandError::at(args.end, "step how many?")
+                .hint("step 200")
+                .into())
+        }
+    };
+    if s.dry_run {
+        build_run(&s.state.model)?;
+        return Ok(());
+    }
+    ensure_run(s, false, out)?;
+    let run = s.active_run.as_ref().expect("ensured");
+    let t_end = run.sim.time() + (n as f64 - 0.25) * run.sim.opts.dt;
+    advance(s, t_end, out)
+}

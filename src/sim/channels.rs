@@ -1,0 +1,214 @@
+//! Channels of a run: what a probe name means, and how its value is read each step.
+//!
+//! Names (indices from 1 unless said otherwise):
+//! - `car[i].Q` — car body i; `bogie[i,j].Q` — bogie j of car i;
+//! - `magnet[m].lev.left.Q` (also `guid`, `right`) — magnet m along the train counted
+//!   from the nose, 0 being the front half magnet: the 4th magnet of car 1 is
+//!   `magnet[4]`, of car 2 `magnet[12]`; with Q a body quantity or `gap` (mean of its
+//!   poles), `force` (sum), `current` (mean);
+//! - `pole[p].gap|force|current|voltage` — pole p of the whole train;
+//! - `girder[n].mid.Q` — midspan of girder n (track frame); `pier[n].top.Q`;
+//!   `rail.left.at(S).Q`, `rail.right.at(S).Q` — the rail at arc length S.
+//!
+//! Body quantities Q: `ux uy uz` (m), `roll pitch yaw` or `rx ry rz` (rad); rates
+//! `vx vy vz` (m/s), `roll_rate pitch_rate yaw_rate` (rad/s); accelerations
+//! `ax ay az` (m/s²), `roll_acc pitch_acc yaw_acc` (rad/s²). On straight track these
+//! are absolute; on curves they are relative to the trajectory frame.
+
+use crate::track::Side;
+use crate::train::train::Train;
+use crate::viaduct::probe::{Probe, ProbeRows};
+use crate::viaduct::Viaduct;
+
+/// Displacement, velocity or acceleration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kinematic {
+    Disp,
+    Vel,
+    Acc,
+}
+
+/// A per-pole electrical or gap quantity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PoleQuantity {
+    Gap,
+    Force,
+    Current,
+    Voltage,
+}
+
+/// Where a channel's value comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ChannelSource {
+    Body {
+        body: usize,
+        component: usize,
+        q: Kinematic,
+    },
+    Viaduct {
+        rows: ProbeRows,
+        component: usize,
+        q: Kinematic,
+    },
+    /// Poles `first..last`: mean (gap, current, voltage) or sum (force).
+    Poles {
+        range: std::ops::Range<usize>,
+        what: PoleQuantity,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelDef {
+    pub name: String,
+    pub unit: &'static str,
+    pub source: ChannelSource,
+}
+
+/// Body quantity words → (component 0..6, kinematic, unit).
+pub fn body_quantity(q: &str) -> Option<(usize, Kinematic, &'static str)> {
+    use Kinematic::*;
+    Some(match q {
+        "ux" => (0, Disp, "m"),
+        "uy" => (1, Disp, "m"),
+        "uz" => (2, Disp, "m"),
+        "rx" | "roll" => (3, Disp, "rad"),
+        "ry" | "pitch" => (4, Disp, "rad"),
+        "rz" | "yaw" => (5, Disp, "rad"),
+        "vx" => (0, Vel, "m/s"),
+        "vy" => (1, Vel, "m/s"),
+        "vz" => (2, Vel, "m/s"),
+        "roll_rate" => (3, Vel, "rad/s"),
+        "pitch_rate" => (4, Vel, "rad/s"),
+        "yaw_rate" => (5, Vel, "rad/s"),
+        "ax" => (0, Acc, "m/s^2"),
+        "ay" => (1, Acc, "m/s^2"),
+        "az" => (2, Acc, "m/s^2"),
+        "roll_acc" => (3, Acc, "rad/s^2"),
+        "pitch_acc" => (4, Acc, "rad/s^2"),
+        "yaw_acc" => (5, Acc, "rad/s^2"),
+        _ => return None,
+    })
+}
+
+pub const BODY_QUANTITIES: &str = "ux uy uz roll pitch yaw vx vy vz roll_rate pitch_rate yaw_rate ax ay az roll_acc pitch_acc yaw_acc";
+
+fn pole_quantity(q: &str) -> Option<(PoleQuantity, &'static str)> {
+    Some(match q {
+        "gap" => (PoleQuantity::Gap, "m"),
+        "force" => (PoleQuantity::Force, "N"),
+        "current" => (PoleQuantity::Current, "A"),
+        "voltage" => (PoleQuantity::Voltage, "V"),
+        _ => return None,
+    })
+}
+
+/// A parsed channel path: segments of (name, integer indices, call argument).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathSeg {
+    pub name: String,
+    pub index: Vec<i64>,
+    pub arg: Option<f64>,
+}
+
+fn body_channel(name: &str, train: &Train, body_name: &str, q: &str) -> Result<ChannelDef, String> {
+    let body = train
+        .body(body_name)
+        .ok_or_else(|| format!("'{name}': the train has no body '{body_name}'"))?;
+    let (component, kin, unit) = body_quantity(q).ok_or_else(|| {
+        format!("'{name}': unknown quantity '{q}'; body quantities: {BODY_QUANTITIES}")
+    })?;
+    Ok(ChannelDef {
+        name: name.into(),
+        unit,
+        source: ChannelSource::Body {
+            body,
+            component,
+            q: kin,
+        },
+    })
+}
+
+fn viaduct_channel(
+    name: &str,
+    viaduct: Option<&Viaduct>,
+    probe: Probe,
+    q: &str,
+) -> Result<ChannelDef, String> {
+    let v = viaduct
+        .ok_or_else(|| format!("'{name}': this run has no flexible viaduct (rigid guideway)"))?;
+    let (component, kin, unit) = body_quantity(q).ok_or_else(|| {
+        format!("'{name}': unknown quantity '{q}'; quantities: {BODY_QUANTITIES}")
+    })?;
+    let rows = v.probe_rows(&probe).map_err(|e| format!("'{name}': {e}"))?;
+    Ok(ChannelDef {
+        name: name.into(),
+        unit,
+        source: ChannelSource::Viaduct {
+            rows,
+            component,
+            q: kin,
+        },
+    })
+}
+
+fn one(name: &str, seg: &PathSeg, what: &str) -> Result<i64, String> {
+    match seg.index.as_slice() {
+        [i] => Ok(*i),
+        _ => Err(format!(
+            "'{name}': {what} takes one index, e.g. {}[2]",
+            seg.name
+        )),
+    }
+}
+
+/// Resolve a channel name for a built train (and viaduct, if flexible).
+pub fn resolve(
+    name: &str,
+    segs: &[PathSeg],
+    train: &Train,
+    viaduct: Option<&Viaduct>,
+) -> Result<ChannelDef, String> {
+    let names: Vec<&str> = segs.iter().map(|s| s.name.as_str()).collect();
+    let last = *names.last().unwrap_or(&"");
+    match names.as_slice() {
+        ["car", q] => body_channel(name, train, &format!("car{}", one(name, &segs[0], "car")?), q),
+        ["bogie", q] => match segs[0].index.as_slice() {
+            [i, j] => body_channel(name, train, &format!("car{i}.bogie{j}"), q),
+            _ => Err(format!("'{name}': bogie takes two indices, car and bogie: bogie[2,1]")),
+        },
+        ["magnet", kind @ ("lev" | "guid"), side @ ("left" | "right"), q] => {
+            let m = one(name, &segs[0], "magnet")?;
+            let mname = format!("{kind}.{side}.{m}");
+            if let Some((what, unit)) = pole_quantity(q) {
+                let info = train.magnets.iter().find(|x| x.name == mname).ok_or_else(|| format!("'{name}': no magnet '{mname}' (magnets are counted from 0 at the nose)"))?;
+                return Ok(ChannelDef { name: name.into(), unit, source: ChannelSource::Poles { range: info.poles.clone(), what } });
+            }
+            body_channel(name, train, &mname, q)
+        }
+        ["pole", q] => {
+            let p = one(name, &segs[0], "pole")?;
+            let (what, unit) = pole_quantity(q).ok_or_else(|| format!("'{name}': pole quantities are gap, force, current, voltage"))?;
+            if p < 1 || p as usize > train.n_poles() {
+                return Err(format!("'{name}': poles are numbered 1..{}", train.n_poles()));
+            }
+            let p = p as usize - 1;
+            Ok(ChannelDef { name: name.into(), unit, source: ChannelSource::Poles { range: p..p + 1, what } })
+        }
+        ["girder", "mid", q] => {
+            let n = one(name, &segs[0], "girder")?;
+            viaduct_channel(name, viaduct, Probe::GirderMid { span: n.max(0) as usize }, q)
+        }
+        ["pier", "top", q] => {
+            let n = one(name, &segs[0], "pier")?;
+            viaduct_channel(name, viaduct, Probe::PierTop { pier: n.max(0) as usize }, q)
+        }
+        ["rail", side @ ("left" | "right"), "at", q] => {
+            let s = segs[2].arg.ok_or_else(|| format!("'{name}': give the arc length, e.g. rail.left.at(120 m).uz"))?;
+            let side = if *side == "left" { Side::Left } else { Side::Right };
+            viaduct_channel(name, viaduct, Probe::Rail { side, s }, q)
+        }
+        _ => Err(format!(
+            "'{name}' is not a channel of this model (last part '{last}'); channels: car[i].Q, bogie[i,j].Q, magnet[m].lev.left.Q, pole[p].gap, girder[n].mid.Q, pier[n].top.Q, rail.left.at(S).Q (help channels)"
+        )),
+    }
+}
