@@ -1,6 +1,7 @@
 //! The command table: every command's name, synopsis, help, example and handler.
 
 mod args;
+mod comfort;
 mod files;
 mod objects;
 mod plotting;
@@ -143,7 +144,7 @@ pub static CORE: &[CommandSpec] = &[
 ];
 
 /// Every command table.
-pub static GROUPS: &[&[CommandSpec]] = &[CORE];
+pub static GROUPS: &[&[CommandSpec]] = &[CORE, comfort::SPECS];
 
 /// Every command, in table order.
 pub fn all() -> impl Iterator<Item = &'static CommandSpec> {
