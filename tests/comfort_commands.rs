@@ -1,0 +1,536 @@
+//! The comfort and alignment commands through a session: printed numbers against
+//! independent closed forms, time-history PCT of synthetic channels with exact answers,
+//! and bad input (an error, no panic, the session unchanged).
+
+use guideway::channel::Recorder;
+use guideway::session::{OutLine, Session};
+
+/// Standing PCT constants (EN 12299, physics.md §8), rad/s for the roll velocity.
+const A: f64 = 0.2854;
+const B: f64 = 0.2069;
+const C: f64 = 0.111;
+const D: f64 = 3.64;
+const H: f64 = 2.283;
+const G: f64 = 9.80;
+
+fn run(s: &mut Session, text: &str) -> Vec<String> {
+    let mut lines = Vec::new();
+    s.run_script(text, "test.gw", &mut |l| {
+        if let OutLine::Result(r) = l {
+            lines.push(r.clone())
+        }
+    })
+    .unwrap_or_else(|d| panic!("{d}"));
+    lines
+}
+
+/// The number of `name = value unit`, in the printed unit.
+fn value(lines: &[String], name: &str) -> f64 {
+    let l = lines
+        .iter()
+        .find(|l| l.starts_with(&format!("{name} = ")))
+        .unwrap_or_else(|| panic!("no {name} in {lines:?}"));
+    l.split(" = ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+fn text<'a>(lines: &'a [String], name: &str) -> &'a str {
+    let l = lines
+        .iter()
+        .find(|l| l.starts_with(&format!("{name} = ")))
+        .unwrap_or_else(|| panic!("no {name} in {lines:?}"));
+    l.split_once(" = ").unwrap().1
+}
+
+fn close(got: f64, want: f64, rel: f64, what: &str) {
+    assert!(
+        (got - want).abs() <= rel * want.abs(),
+        "{what}: got {got}, want {want} (rel tol {rel})"
+    );
+}
+
+/// A command fails with a message containing `needle` and leaves the session as it was.
+fn fails(s: &mut Session, line: &str, needle: &str) {
+    let before = s.state.clone();
+    let mut out = Vec::new();
+    let r = s.execute(line, &mut out);
+    let msg = match r {
+        Err(guideway::session::Fail::Cmd(e)) => format!("{} {:?}", e.message, e.hint),
+        Err(other) => format!("{other:?}"),
+        Ok(()) => panic!("'{line}' should fail"),
+    };
+    assert!(
+        msg.contains(needle),
+        "'{line}': message '{msg}' lacks '{needle}'"
+    );
+    assert_eq!(s.state, before, "'{line}' changed the session");
+}
+
+const SML: &str = "speed=300 km/h radius=3300 m transition=371.52 m";
+
+#[test]
+fn sml_curve_closed_form_is_9_14_and_8_53_percent() {
+    let mut s = Session::new();
+    let v = 300.0 / 3.6;
+    let (r, lt) = (3300.0, 371.52);
+    let balanced = v * v / (G * r);
+    // Cd = 0: only the roll term, φ̇ = (2v/Lt)·v²/(gR).
+    let lines = run(&mut s, &format!("pct curve {SML} deficiency=0 deg"));
+    let roll = 2.0 * v / lt * balanced;
+    close(value(&lines, "curve.roll_rate_max"), roll, 1e-5, "φ̇max");
+    close(
+        value(&lines, "curve.pct"),
+        100.0 * (D * roll).powf(H),
+        1e-5,
+        "PCT",
+    );
+    close(
+        value(&lines, "curve.pct"),
+        9.14,
+        5e-4,
+        "PCT of the SML curve",
+    );
+    assert_eq!(value(&lines, "curve.ay_max"), 0.0);
+    // D = 12° exactly: the curve's own deficiency, fr = 1.2.
+    let lines = run(&mut s, &format!("pct curve {SML} cant=12 deg name=own"));
+    let cd = balanced - 12f64.to_radians();
+    let acc = G * 1.2 * cd;
+    let jerk = acc * 2.0 * v / lt;
+    let roll = 2.0 * v / lt * (balanced - 1.2 * cd);
+    let pct = (A * acc + B * jerk - C).max(0.0) + (D * roll).powf(H);
+    close(value(&lines, "own.deficiency"), cd.to_degrees(), 1e-5, "Cd");
+    close(value(&lines, "own.ay_max"), acc, 1e-5, "ÿmax");
+    close(value(&lines, "own.jerk_max"), jerk, 1e-5, "y⃛max");
+    close(value(&lines, "own.pct"), 100.0 * pct, 1e-5, "PCT");
+    close(
+        value(&lines, "own.pct"),
+        8.53,
+        5e-4,
+        "PCT with the curve's Cd",
+    );
+    // The printed numbers are kept as channels (SI: PCT as a fraction, angles in rad).
+    run(
+        &mut s,
+        "expect max own.pct value=8.534 % tol=1e-3\nexpect max own.cant value=12 deg tol=1e-9",
+    );
+}
+
+#[test]
+fn averaged_closed_form_gives_8_32_percent_for_a_rigid_vehicle() {
+    let mut s = Session::new();
+    let lines = run(
+        &mut s,
+        &format!("pct curve {SML} deficiency=0 deg fr=1 window=1 s posture=both"),
+    );
+    close(
+        value(&lines, "curve.standing.pct"),
+        9.14,
+        5e-4,
+        "closed form",
+    );
+    close(
+        value(&lines, "curve.standing.avg.pct"),
+        8.32,
+        1e-3,
+        "1 s averages",
+    );
+    // Seated constants: (0.916 φ̇)^1.626 with the same φ̇.
+    let roll = value(&lines, "curve.seated.roll_rate_max");
+    close(
+        value(&lines, "curve.seated.pct"),
+        100.0 * (0.916 * roll).powf(1.626),
+        1e-5,
+        "seated",
+    );
+}
+
+#[test]
+fn minimum_length_optimum_is_the_worked_point() {
+    let mut s = Session::new();
+    let lines = run(
+        &mut s,
+        "optimize curve speed=300 km/h deflection=0.255 rad pct0=9.14 %",
+    );
+    close(value(&lines, "min_length.cant"), 12.0, 1e-5, "D");
+    assert!((value(&lines, "min_length.deficiency") - 1.41).abs() < 0.01);
+    assert!((value(&lines, "min_length.radius") - 3030.0).abs() < 5.0);
+    assert!((value(&lines, "min_length.transition") - 353.0).abs() < 1.0);
+    assert!((value(&lines, "min_length.total_length") - 1126.0).abs() < 1.0);
+    close(value(&lines, "min_length.pct"), 9.14, 1e-5, "PCT = PCT0");
+    assert_eq!(text(&lines, "min_length.binding"), "pct-limit, max-cant");
+    // Ltotal = Lt + R·Δψ from the printed numbers.
+    let total = value(&lines, "min_length.transition") + 0.255 * value(&lines, "min_length.radius");
+    close(
+        value(&lines, "min_length.total_length"),
+        total,
+        1e-5,
+        "Ltotal",
+    );
+}
+
+#[test]
+fn kufver_keeps_the_setting_out_point_of_the_sml_curve() {
+    let mut s = Session::new();
+    let lines = run(
+        &mut s,
+        "optimize curve speed=300 km/h deflection=0.255 rad method=kufver",
+    );
+    assert!((value(&lines, "kufver.setting_out") - 27.70).abs() < 0.01);
+    // It must beat the existing curve through the same point (8.53 % with D = 12°).
+    assert!(value(&lines, "kufver.pct") < 8.53);
+    // Given explicitly, the same point gives the same curve.
+    let again = run(
+        &mut s,
+        "optimize curve speed=300 km/h deflection=0.255 rad method=kufver setting_out=27.696 m name=k2",
+    );
+    close(
+        value(&again, "k2.radius"),
+        value(&lines, "kufver.radius"),
+        1e-4,
+        "R",
+    );
+}
+
+/// ay = k·(t − t0) and a constant roll rate w, on [t0, t0 + T]: the 1 s centred average of
+/// a linear signal is the signal at the centre, its jerk is k, so every maximum is exact.
+fn ramp_channels(s: &mut Session, prefix: &str, t0: f64, k: f64, w: f64) {
+    let mut rec = Recorder::new("ramp");
+    rec.add_channel(&format!("{prefix}ay"), "m/s^2");
+    rec.add_channel(&format!("{prefix}roll_rate"), "rad/s");
+    let dt = 0.01;
+    for i in 0..=1000 {
+        let t = i as f64 * dt;
+        rec.push(t0 + t, &[k * t, w]);
+    }
+    s.state.channels.insert(rec.finish());
+}
+
+#[test]
+fn pct_of_a_linear_ramp_is_exact() {
+    let mut s = Session::new();
+    let (t0, k, w) = (2.0, 0.05, 0.03);
+    ramp_channels(&mut s, "car[2].", t0, k, w);
+    let lines = run(&mut s, "pct car[2]");
+    // The last full window is centred at T − 0.5 s = 9.5 s after the start.
+    let acc = k * 9.5;
+    close(value(&lines, "car[2].ay_max"), acc, 1e-5, "ÿ1s max");
+    close(
+        value(&lines, "car[2].t_ay_max"),
+        t0 + 9.5,
+        1e-9,
+        "time of ÿ1s max",
+    );
+    close(value(&lines, "car[2].jerk_max"), k, 1e-5, "y⃛1s");
+    close(value(&lines, "car[2].roll_rate_max"), w, 1e-5, "φ̇1s");
+    let pct = (A * acc + B * k - C).max(0.0) + (D * w).powf(H);
+    close(value(&lines, "car[2].pct"), 100.0 * pct, 1e-5, "PCT");
+    close(
+        value(&lines, "car[2].pct2"),
+        100.0 * (D * w).powf(H),
+        1e-5,
+        "PCT2",
+    );
+    // A time window: from 2 s to 6 s after the start, the last centre is 5.5 s.
+    let lines = run(
+        &mut s,
+        "pct ay=car[2].ay roll_rate=car[2].roll_rate from 4 s to 8 s name=part",
+    );
+    close(
+        value(&lines, "part.ay_max"),
+        k * 5.5,
+        1e-5,
+        "windowed ÿ1s max",
+    );
+    run(
+        &mut s,
+        &format!("expect max car[2].pct value={} tol=1e-5", pct),
+    );
+}
+
+#[test]
+fn pct_of_a_step_from_signals_and_its_plot() {
+    let dir = std::env::temp_dir().join(format!("gw-comfort-{}", std::process::id()));
+    let svg = dir.join("pct.svg");
+    let mut s = Session::new();
+    let lines = run(
+        &mut s,
+        &format!(
+            "signal Y step amplitude=0.5 m/s^2 duration=10 s dt=1 ms\n\
+             signal R step amplitude=0.05 rad/s duration=10 s dt=1 ms\n\
+             pct ay=Y roll_rate=R to \"{}\"",
+            svg.display()
+        ),
+    );
+    // A step of height A: the 1 s average ramps to A over 1 s, so the jerk is A per second
+    // (less half a sample: the sampled step rises over one dt).
+    close(value(&lines, "history.ay_max"), 0.5, 1e-9, "ÿ1s");
+    close(
+        value(&lines, "history.jerk_max"),
+        0.5 * (1.0 - 0.0005),
+        1e-6,
+        "y⃛1s",
+    );
+    close(value(&lines, "history.roll_rate_max"), 0.05, 1e-9, "φ̇1s");
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg.contains("max 0.5 m/s^2"), "maxima are marked");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn design_table_vs_speed_matches_optimize_and_writes_csv() {
+    let dir = std::env::temp_dir().join(format!("gw-design-{}", std::process::id()));
+    let csv = dir.join("speed.csv");
+    let svg = dir.join("speed.svg");
+    let mut s = Session::new();
+    let lines = run(
+        &mut s,
+        &format!(
+            "design table vs=speed values=200..500 km/h step 50 deflection=0.255 rad pct0=9.14 % to \"{}\" plot \"{}\"",
+            csv.display(),
+            svg.display()
+        ),
+    );
+    assert_eq!(lines.len(), 8, "header and 7 rows: {lines:?}");
+    let opt = run(
+        &mut s,
+        "optimize curve speed=300 km/h deflection=0.255 rad pct0=9.14 %",
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut rows = text.lines();
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "speed [km/h]");
+    let col = |name: &str| header.iter().position(|h| h.starts_with(name)).unwrap();
+    let row300: Vec<f64> = rows
+        .map(|r| {
+            r.split(',')
+                .map(|c| c.parse().unwrap())
+                .collect::<Vec<f64>>()
+        })
+        .find(|r| (r[0] - 300.0).abs() < 1e-6)
+        .unwrap();
+    close(
+        row300[col("radius")],
+        value(&opt, "min_length.radius"),
+        1e-5,
+        "R",
+    );
+    close(
+        row300[col("total_length")],
+        value(&opt, "min_length.total_length"),
+        1e-5,
+        "Ltotal",
+    );
+    close(row300[col("pct [%]")], 9.14, 1e-6, "PCT");
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("Ltotal"));
+    // Ltotal vs Lt: the optimum's Lt gives the smallest Ltotal of the table.
+    let lines = run(
+        &mut s,
+        "design table vs=transition values=[300 m, 353.825 m, 400 m] speed=300 km/h deflection=0.255 rad pct0=9.14 %",
+    );
+    let totals: Vec<f64> = lines[1..]
+        .iter()
+        .map(|l| l.split_whitespace().nth(5).unwrap().parse().unwrap())
+        .collect();
+    assert!(totals[1] < totals[0] && totals[1] < totals[2], "{totals:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A sine of amplitude `amp` at `f` Hz over whole periods, as a channel.
+fn sine(s: &mut Session, name: &str, amp: f64, f: f64, seconds: f64, dt: f64) {
+    let mut rec = Recorder::new(&format!("sine {name}"));
+    rec.add_channel(name, "m/s^2");
+    let n = (seconds / dt).round() as usize;
+    for i in 0..n {
+        let t = i as f64 * dt;
+        rec.push(t, &[amp * (2.0 * std::f64::consts::PI * f * t).sin()]);
+    }
+    s.state.channels.insert(rec.finish());
+}
+
+#[test]
+fn deck_check_sperling_and_mean_comfort_of_sines() {
+    let mut s = Session::new();
+    let dt = 1e-3;
+    sine(&mut s, "deck", 2.0, 5.0, 4.0, dt);
+    let lines = run(
+        &mut s,
+        "check deck-acceleration deck limit=3.5 m/s^2 cutoff=30 Hz",
+    );
+    // The zero-phase Butterworth passes 5 Hz with gain 1/(1 + (tan(π5dt)/tan(π30dt))⁴).
+    let r = (std::f64::consts::PI * 5.0 * dt).tan() / (std::f64::consts::PI * 30.0 * dt).tan();
+    close(
+        value(&lines, "deck.peak"),
+        2.0 / (1.0 + r.powi(4)),
+        2e-3,
+        "peak",
+    );
+    close(
+        value(&lines, "deck.utilisation"),
+        100.0 * 2.0 / 3.5,
+        2e-3,
+        "utilisation",
+    );
+    assert_eq!(text(&lines, "deck.check"), "pass");
+    let lines = run(&mut s, "check deck-acceleration deck limit=1.5 m/s^2");
+    assert_eq!(text(&lines, "deck.check"), "fail");
+
+    // Sperling for one harmonic on a spectral line: Wz = 0.896·(a³F(f)/f)^0.1, a in cm/s².
+    let lines = run(&mut s, "sperling deck direction=vertical");
+    let f2: f64 = 25.0;
+    let fv = 0.588
+        * ((1.911 * f2 + (0.25 * f2).powi(2))
+            / ((1.0 - 0.277 * f2).powi(2) + (1.563 * 5.0 - 0.0368 * f2 * 5.0).powi(2)))
+        .sqrt();
+    let wz = 0.896 * (200f64.powi(3) * fv / 5.0).powf(0.1);
+    close(value(&lines, "deck.wz"), wz, 1e-4, "Wz");
+
+    // N_MV is linear in the signal and is 6·az_p95 when only az moves.
+    sine(&mut s, "zero_x", 0.0, 1.0, 20.0, dt);
+    sine(&mut s, "zero_y", 0.0, 1.0, 20.0, dt);
+    sine(&mut s, "z1", 0.3, 4.0, 20.0, dt);
+    sine(&mut s, "z2", 0.6, 4.0, 20.0, dt);
+    let one = run(&mut s, "comfort ax=zero_x ay=zero_y az=z1 name=one");
+    let two = run(&mut s, "comfort ax=zero_x ay=zero_y az=z2 name=two");
+    close(
+        value(&one, "one.n_mv"),
+        6.0 * value(&one, "one.az_p95"),
+        1e-5,
+        "N_MV",
+    );
+    close(
+        value(&two, "two.n_mv"),
+        2.0 * value(&one, "one.n_mv"),
+        1e-5,
+        "linearity",
+    );
+}
+
+#[test]
+fn bad_input_is_an_error_and_changes_nothing() {
+    let mut s = Session::new();
+    ramp_channels(&mut s, "car[1].", 0.0, 0.05, 0.03);
+    run(
+        &mut s,
+        "pct curve speed=300 km/h radius=3300 m transition=371.52 m cant=12 deg",
+    );
+    fails(
+        &mut s,
+        "pct curve speed=300 km/h radius=3300 m transition=371.52 m",
+        "cant",
+    );
+    fails(
+        &mut s,
+        "pct curve speed=300 km/h radius=3300 m transition=371.52 m cant=12 deg deficiency=0 deg",
+        "not both",
+    );
+    fails(
+        &mut s,
+        "pct curve speed=300 radius=3300 m transition=371.52 m cant=12 deg",
+        "speed",
+    );
+    fails(
+        &mut s,
+        "pct curve speed=300 km/h radius=-3 m transition=371.52 m cant=12 deg",
+        "radius",
+    );
+    fails(
+        &mut s,
+        "pct curve speed=300 km/h radius=3300 m transition=371.52 m cant=12 deg posture=lying",
+        "posture",
+    );
+    fails(
+        &mut s,
+        "pct curve speed=300 km/h radius=3300 m transition=371.52 m cant=12 deg colour=red",
+        "unknown option",
+    );
+    fails(&mut s, "pct car[7]", "car[7].ay");
+    fails(&mut s, "pct", "which channels");
+    fails(
+        &mut s,
+        "pct ay=car[1].roll_rate roll_rate=car[1].roll_rate",
+        "expected an acceleration",
+    );
+    // Different time bases and non-uniform sampling.
+    sine(&mut s, "other", 1.0, 1.0, 5.0, 0.002);
+    fails(
+        &mut s,
+        "pct ay=other roll_rate=car[1].roll_rate",
+        "different time bases",
+    );
+    let mut rec = Recorder::new("uneven");
+    rec.add_channel("u.ay", "m/s^2");
+    rec.add_channel("u.roll_rate", "rad/s");
+    for t in [0.0, 0.1, 0.3, 0.4, 0.5] {
+        rec.push(t, &[0.0, 0.0]);
+    }
+    s.state.channels.insert(rec.finish());
+    fails(&mut s, "pct u", "not uniformly sampled");
+    fails(
+        &mut s,
+        "optimize curve speed=300 km/h deflection=0.255 rad",
+        "pct0",
+    );
+    fails(
+        &mut s,
+        "optimize curve speed=300 km/h deflection=0.255 rad method=kufver min_arc=5000 m",
+        "no feasible",
+    );
+    fails(
+        &mut s,
+        "optimize line speed=300 km/h deflection=0.255 rad pct0=9 %",
+        "expected 'curve'",
+    );
+    fails(
+        &mut s,
+        "design table vs=speed deflection=0.255 rad pct0=9.14 %",
+        "values",
+    );
+    fails(
+        &mut s,
+        "design table vs=speed values=500..200 km/h step 50 deflection=0.255 rad pct0=9.14 %",
+        "start",
+    );
+    fails(
+        &mut s,
+        "design table vs=speed values=200..500 km/h step 50 deflection=0.255 rad pct0=9.14 % to",
+        "needs a quoted file",
+    );
+    fails(
+        &mut s,
+        "check deck-acceleration car[1].roll_rate",
+        "expected an acceleration",
+    );
+    fails(&mut s, "check deck", "deck-acceleration");
+    fails(
+        &mut s,
+        "sperling car[1].roll_rate direction=vertical",
+        "expected an acceleration",
+    );
+    fails(&mut s, "comfort ax=car[1].ay ay=car[1].ay", "az");
+}
+
+#[test]
+fn dry_run_validates_but_records_and_writes_nothing() {
+    let dir = std::env::temp_dir().join(format!("gw-dry-{}", std::process::id()));
+    let mut s = Session::new();
+    s.dry_run = true;
+    let before = s.state.clone();
+    run(
+        &mut s,
+        &format!(
+            "pct curve {SML} cant=12 deg\n\
+             optimize curve speed=300 km/h deflection=0.255 rad pct0=9.14 %\n\
+             design table vs=speed values=[300 km/h] deflection=0.255 rad pct0=9.14 % to \"{}\"",
+            dir.join("t.csv").display()
+        ),
+    );
+    assert_eq!(s.state, before);
+    assert!(!dir.exists());
+    fails(&mut s, "pct curve speed=300 km/h", "radius");
+}
