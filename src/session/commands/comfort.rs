@@ -43,7 +43,7 @@ pub static SPECS: &[CommandSpec] = &[
                φ̇max = (f′max·v/Lt)(v²/gR − fr·Cd); with window=T also the closed form consistent with T-second averages. \
                'pct car[i]' (channels car[i].ay, car[i].roll_rate) or 'pct ay=… roll_rate=…' rates time histories: centred one-second averages, \
                the jerk of the averaged acceleration, their maxima with times, PCT1, PCT2, PCT; 'to \"FILE.svg\"' plots the averages with the maxima marked. \
-               Channels must share one uniform time base. Results are kept as channels NAME.pct, NAME.pct1, NAME.ay_max … (PCT as a fraction) for 'expect max'.",
+               Channels must share one uniform time base. Results are kept as channels NAME.pct, NAME.pct1, NAME.ay_max … (PCT as a fraction) for 'expect max'; NAME is name=…, else 'curve', the car, the parent of the ay channel (car[2] for car[2].ay) or 'history'.",
         example: "pct curve speed=300 km/h radius=3300 m transition=371.52 m deficiency=0 deg",
         run: pct,
     },
@@ -478,7 +478,7 @@ fn pct_curve(s: &mut Session, cmd: &Command, out: &mut Vec<OutLine>) -> Result<(
     }
     if win.is_some() {
         out.push(OutLine::Info(format!(
-            "{name}….avg.*: the closed form consistent with {}-second centred averages",
+            "{name} …avg: the closed form made consistent with {}-second centred averages",
             format::num(win.unwrap_or(1.0))
         )));
     }
@@ -603,19 +603,19 @@ fn averages_figure(name: &str, th: &crate::analysis::PctTimeHistory, t0: f64, wi
     let w = format::num(win);
     let series = [
         (
-            format!("ÿ{w}s [m/s^2]"),
+            format!("ay, {w} s mean [m/s^2]"),
             &th.lateral_acceleration,
             th.max_lateral_acceleration,
             "m/s^2",
         ),
         (
-            format!("y⃛{w}s [m/s^3]"),
+            format!("jerk of the ay mean [m/s^3]"),
             &th.lateral_jerk,
             th.max_lateral_jerk,
             "m/s^3",
         ),
         (
-            format!("φ̇{w}s [rad/s]"),
+            format!("roll_rate, {w} s mean [rad/s]"),
             &th.roll_velocity,
             th.max_roll_velocity,
             "rad/s",
