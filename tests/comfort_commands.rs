@@ -534,3 +534,46 @@ fn dry_run_validates_but_records_and_writes_nothing() {
     assert!(!dir.exists());
     fails(&mut s, "pct curve speed=300 km/h", "radius");
 }
+
+/// The quasi-static response of a rigid car (fr = 1) on the SML transition with Cd = 0:
+/// ay = 0, roll rate = (v²/gR)·f′(ξ)·v/Lt, ξ = v·t/Lt, with straight track before and
+/// the circular curve after. Its time-history PCT (1 s averages) must equal the closed form
+/// made consistent with 1 s averages (8.32 %, physics.md §8), not the plain 9.14 %.
+#[test]
+fn time_history_of_the_sml_transition_matches_the_averaged_closed_form() {
+    let mut s = Session::new();
+    let (v, r, lt) = (300.0 / 3.6, 3300.0, 371.52);
+    let balanced = v * v / (G * r);
+    let dt = 1e-3;
+    let (before, after) = (3.0, 3.0);
+    let mut rec = Recorder::new("quasi-static");
+    rec.add_channel("car[1].ay", "m/s^2");
+    rec.add_channel("car[1].roll_rate", "rad/s");
+    let n = ((before + lt / v + after) / dt).round() as usize;
+    for i in 0..=n {
+        let t = i as f64 * dt;
+        let xi = (t - before) * v / lt;
+        let slope = if (0.0..=1.0).contains(&xi) {
+            1.0 - (2.0 * std::f64::consts::PI * xi).cos()
+        } else {
+            0.0
+        };
+        rec.push(t, &[0.0, balanced * slope * v / lt]);
+    }
+    s.state.channels.insert(rec.finish());
+    let th = run(&mut s, "pct car[1]");
+    let cf = run(
+        &mut s,
+        &format!("pct curve {SML} deficiency=0 deg fr=1 window=1 s"),
+    );
+    close(
+        value(&th, "car[1].pct"),
+        value(&cf, "curve.avg.pct"),
+        1e-4,
+        "PCT",
+    );
+    close(value(&th, "car[1].pct"), 8.32, 1e-3, "8.32 %");
+    // The maximum sits at the middle of the transition.
+    let t_mid = before + 0.5 * lt / v;
+    assert!((value(&th, "car[1].t_roll_rate_max") - t_mid).abs() < 2.0 * dt);
+}
