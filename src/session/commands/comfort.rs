@@ -41,7 +41,7 @@ pub static SPECS: &[CommandSpec] = &[
                    | pct car[i] | pct ay=CH roll_rate=CH [posture=…] [lowpass=F] [window=1 s] [from T1] [to T2] [to \"FILE.svg\"] [name=P]",
         help: "EN 12299 PCT (comfort on curve transitions). 'pct curve' rates a transition in closed form: ÿmax = g·fr·Cd, y⃛max = ÿmax·f′max·v/Lt, \
                φ̇max = (f′max·v/Lt)(v²/gR − fr·Cd); with window=T also the closed form consistent with T-second averages. \
-               'pct car[i]' (channels car[i].ay, car[i].roll_rate) or 'pct ay=… roll_rate=…' rates time histories: centred one-second averages, \
+               'pct car[i]' (channels car[i].ay, car[i].roll_rate; lowpass=F filters both first with a zero-phase 2nd-order Butterworth, default none) or 'pct ay=… roll_rate=…' rates time histories: centred one-second averages, \
                the jerk of the averaged acceleration, their maxima with times, PCT1, PCT2, PCT; 'to \"FILE.svg\"' plots the averages with the maxima marked. \
                Channels must share one uniform time base. Results are kept as channels NAME.pct, NAME.pct1, NAME.ay_max … (PCT as a fraction) for 'expect max'; NAME is name=…, else 'curve', the car, the parent of the ay channel (car[2] for car[2].ay) or 'history'.",
         example: "pct curve speed=300 km/h radius=3300 m transition=371.52 m deficiency=0 deg",
@@ -609,7 +609,7 @@ fn averages_figure(name: &str, th: &crate::analysis::PctTimeHistory, t0: f64, wi
             "m/s^2",
         ),
         (
-            format!("jerk of the ay mean [m/s^3]"),
+            "jerk of the ay mean [m/s^3]".to_string(),
             &th.lateral_jerk,
             th.max_lateral_jerk,
             "m/s^3",
@@ -941,7 +941,7 @@ fn sweep_values(args: &Args<'_>, dim: Dim) -> Result<Vec<f64>, CommandError> {
                 Some(st) => number_in(st, v.span, dim, "step")?,
                 None => (b - a) / 10.0,
             };
-            if !(st > 0.0) || !(b >= a) {
+            if st.is_nan() || st <= 0.0 || b.is_nan() || b < a {
                 return Err(CommandError::at(
                     v.span,
                     "a range needs start ≤ end and a positive step",
