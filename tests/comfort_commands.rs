@@ -409,6 +409,31 @@ fn deck_check_sperling_and_mean_comfort_of_sines() {
         1e-5,
         "linearity",
     );
+    // `comfort car[i]` reads car[i].ax/.ay/.az; ax and ay share the Wd weighting.
+    let mut rec = Recorder::new("car 3");
+    for q in ["ax", "ay", "az"] {
+        rec.add_channel(&format!("car[3].{q}"), "m/s^2");
+    }
+    for i in 0..20_000 {
+        let a = 0.6 * (2.0 * std::f64::consts::PI * 4.0 * i as f64 * dt).sin();
+        rec.push(i as f64 * dt, &[a, a, a]);
+    }
+    s.state.channels.insert(rec.finish());
+    let car = run(&mut s, "comfort car[3]");
+    close(
+        value(&car, "car[3].ax_p95"),
+        value(&car, "car[3].ay_p95"),
+        1e-9,
+        "Wd on x and y",
+    );
+    close(
+        value(&car, "car[3].az_p95"),
+        value(&two, "two.az_p95"),
+        1e-9,
+        "same az",
+    );
+    fails(&mut s, "comfort car[9]", "car[9].ax");
+    fails(&mut s, "comfort car[3] az=z1", "not both");
 }
 
 #[test]

@@ -70,9 +70,9 @@ pub static SPECS: &[CommandSpec] = &[
     },
     CommandSpec {
         name: "comfort",
-        synopsis: "comfort ax=CH ay=CH az=CH [block=5 s] [percentile=95] [discard=0 s] [name=comfort]",
+        synopsis: "comfort car[i] | comfort ax=CH ay=CH az=CH [block=5 s] [percentile=95] [discard=0 s] [name=comfort]",
         help: "EN 12299 mean comfort N_MV (standard method): Wd on ax and ay, Wb on az, r.m.s. over 5 s blocks, 95th percentiles, \
-               N_MV = 6·√(ax_p95² + ay_p95² + az_p95²) and its rating. Channels must share one uniform time base.",
+               N_MV = 6·√(ax_p95² + ay_p95² + az_p95²) and its rating. 'comfort car[i]' reads car[i].ax, car[i].ay, car[i].az. Channels must share one uniform time base.",
         example: "comfort ax=car[2].ax ay=car[2].ay az=car[2].az",
         run: comfort,
     },
@@ -1232,6 +1232,8 @@ fn table_figure(rows: &[DesignRow], vs: Vs, method: Method, pname: &str, punit: 
 // ---------------------------------------------------------------------------------
 // comfort / sperling / check
 
+const AXES: [&str; 3] = ["ax", "ay", "az"];
+
 pub fn comfort(
     s: &mut Session,
     cmd: &Command,
@@ -1242,16 +1244,34 @@ pub fn comfort(
         cmd,
         &["ax", "ay", "az", "block", "percentile", "discard", "name"],
     )?;
-    if let Some(v) = args.values.first() {
-        return Err(CommandError::at(v.span, "unexpected value")
-            .hint("comfort ax=CH ay=CH az=CH")
-            .into());
-    }
-    for k in ["ax", "ay", "az"] {
-        if args.pair(k).is_none() {
-            return Err(CommandError::at(args.end, format!("missing {k}=CHANNEL"))
-                .hint("e.g. comfort ax=car[2].ax ay=car[2].ay az=car[2].az")
-                .into());
+    // `comfort car[i]` (channels car[i].ax/.ay/.az) or `comfort ax=… ay=… az=…`.
+    let car = match args.values.as_slice() {
+        [] => None,
+        [v] => match &v.node {
+            Value::Path(p) => Some((p.text.clone(), v.span)),
+            _ => {
+                return Err(CommandError::at(v.span, "expected a car, e.g. comfort car[2]").into())
+            }
+        },
+        [_, extra, ..] => {
+            return Err(
+                CommandError::at(extra.span, "comfort rates one car at a time")
+                    .hint("comfort car[2], or comfort ax=CH ay=CH az=CH")
+                    .into(),
+            )
+        }
+    };
+    for k in AXES {
+        match (&car, args.pair(k)) {
+            (None, None) => {
+                return Err(CommandError::at(args.end, format!("missing {k}=CHANNEL"))
+                    .hint("e.g. comfort car[2], or comfort ax=car[2].ax ay=car[2].ay az=car[2].az")
+                    .into())
+            }
+            (Some(_), Some(v)) => {
+                return Err(CommandError::at(v.span, "give a car or ax=/ay=/az=, not both").into())
+            }
+            _ => {}
         }
     }
     let mut opts = MeanComfortOptions::default();
@@ -1268,13 +1288,24 @@ pub fn comfort(
     if let Some(d) = args.number("discard", Dim::TIME)? {
         opts.discard_start = d;
     }
-    let name = prefix(&args, "comfort")?;
+    let name = prefix(&args, car.as_ref().map_or("comfort", |c| c.0.as_str()))?;
     if s.dry_run {
         return Ok(());
     }
-    let chans: Vec<(ChannelRef<'_>, Span)> = ["ax", "ay", "az"]
+    let chans: Vec<(ChannelRef<'_>, Span)> = AXES
         .iter()
-        .map(|k| channel_pair(s, &args, k).map(|c| c.expect("checked above")))
+        .map(|k| match &car {
+            Some((c, span)) => s
+                .state
+                .channels
+                .get(&format!("{c}.{k}"))
+                .map(|r| (r, *span))
+                .ok_or_else(|| {
+                    CommandError::at(*span, format!("no channel named '{c}.{k}'"))
+                        .hint(format!("probe {c}.ax {c}.ay {c}.az, then run"))
+                }),
+            None => channel_pair(s, &args, k).map(|c| c.expect("checked above")),
+        })
         .collect::<Result<_, _>>()?;
     for (c, span) in &chans {
         unit_is(c, Dim::ACCELERATION, *span, out)?;
