@@ -5,7 +5,7 @@ use guideway::train::error::TrainError;
 use guideway::train::lqr::care;
 use guideway::train::magnet::{ElectromagnetSpec, PoleLinearisation};
 use guideway::train::modes::{analyse, eigenvalues};
-use guideway::train::presets::{car_with_four_magnets, quarter_car, single_pole};
+use guideway::train::presets::{car_with_four_magnets, quarter_car, single_pole, FourMagnetCar};
 use guideway::train::rigid_run::{RigidRun, RigidRunOptions, Smooth};
 use guideway::train::train::{ForceModel, MagnetSystemSpec, Train};
 use nalgebra::{Complex, DMatrix};
@@ -325,7 +325,13 @@ fn ten_dof_car_on_four_magnets_per_pole_and_per_magnet_control() {
         .sum();
     let k_crit = kh * sum_x2 / (2.0 * c * c);
     for (k, per_magnet_stable) in [(0.6 * k_crit, false), (5.0 * k_crit, true)] {
-        let v = car_with_four_magnets(mc, 5e5, mm, 434.0, k, 5e3, 3.096, c);
+        let v = car_with_four_magnets(&FourMagnetCar {
+            car_mass: mc,
+            magnet_mass: mm,
+            stiffness: k,
+            corbel: c,
+            ..Default::default()
+        });
         for mode in [ControlMode::PerPole, ControlMode::PerMagnet] {
             let t = Train::build(
                 &v,

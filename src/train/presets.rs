@@ -123,47 +123,69 @@ pub fn quarter_car(body_mass: f64, magnet_mass: f64, k: f64, c: f64, poles: usiz
     v
 }
 
+/// Parameters of the 10-DOF car body + 4 magnets model.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FourMagnetCar {
+    pub car_mass: f64,
+    pub car_pitch_inertia: f64,
+    pub magnet_mass: f64,
+    pub magnet_pitch_inertia: f64,
+    /// Suspension spring and damper per connection (two per magnet).
+    pub stiffness: f64,
+    pub damping: f64,
+    /// Magnet centre spacing, m.
+    pub magnet_pitch: f64,
+    /// Connection offset from the magnet centre, m.
+    pub corbel: f64,
+}
+
+impl Default for FourMagnetCar {
+    fn default() -> Self {
+        Self {
+            car_mass: 20000.0,
+            car_pitch_inertia: 5e5,
+            magnet_mass: 603.0,
+            magnet_pitch_inertia: 434.0,
+            stiffness: 2e7,
+            damping: 5e3,
+            magnet_pitch: 3.096,
+            corbel: 1.3,
+        }
+    }
+}
+
 /// A 10-DOF model: car body (z, pitch) on 4 levitation magnets (z, pitch, 12 poles each)
-/// spaced `magnet_pitch` apart, each hung from two springs (k, c) at ±`corbel` from its centre.
-pub fn car_with_four_magnets(
-    car_mass: f64,
-    car_pitch_inertia: f64,
-    magnet_mass: f64,
-    magnet_pitch_inertia: f64,
-    k: f64,
-    c: f64,
-    magnet_pitch: f64,
-    corbel: f64,
-) -> VehicleSpec {
+/// `magnet_pitch` apart, each hung from two springs at ±`corbel` from its centre.
+pub fn car_with_four_magnets(p: &FourMagnetCar) -> VehicleSpec {
     let mut bodies = vec![body(
         "car",
         "car",
-        car_mass,
-        [0.0, car_pitch_inertia, 0.0],
+        p.car_mass,
+        [0.0, p.car_pitch_inertia, 0.0],
         [0.0, 0.0, 1.0],
         vec![Dof::Z, Dof::Pitch],
     )];
     let mut springs = Vec::new();
     let mut magnets = Vec::new();
     for m in 0..4 {
-        let x = (1.5 - m as f64) * magnet_pitch;
+        let x = (1.5 - m as f64) * p.magnet_pitch;
         let name = format!("magnet{}", m + 1);
         bodies.push(body(
             &name,
             "lev_magnet",
-            magnet_mass,
-            [0.0, magnet_pitch_inertia, 0.0],
+            p.magnet_mass,
+            [0.0, p.magnet_pitch_inertia, 0.0],
             [x, 0.0, 0.0],
             vec![Dof::Z, Dof::Pitch],
         ));
-        for (tag, dx) in [("front", corbel), ("rear", -corbel)] {
+        for (tag, dx) in [("front", p.corbel), ("rear", -p.corbel)] {
             springs.push(zspring(
                 &format!("{name}.{tag}"),
                 "car",
                 &name,
                 [x + dx, 0.0, 0.5],
-                k,
-                c,
+                p.stiffness,
+                p.damping,
             ));
         }
         magnets.push(lev(

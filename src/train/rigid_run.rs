@@ -201,7 +201,7 @@ impl<'a, I: Irregularity> RigidRun<'a, I> {
     }
 
     /// Rail-side gap contribution of every pole at the last committed step.
-    pub fn rail(&self) -> &[f64] {
+    pub fn committed_rail(&self) -> &[f64] {
         &self.rail_prev
     }
 }

@@ -23,9 +23,9 @@
 //!   Levitation magnets: z + pitch; guidance magnets: y + yaw. Corbels at |y| = 1.4 m
 //!   (h_b1), z = −0.25 m (v_b1) below the bogie reference.
 //!
-//! Counts: per vehicle 5 + 4·6 + 16 = 45 vehicle DOFs; magnets 2 sides × (8N−1 full × 2
-//! + 2 half × 1) × (levitation + guidance) = 64N; total **109N DOFs** exactly (545 for
-//! 5 cars). Levitation poles 192N, guidance poles 48N + 2. The thesis' 101 per vehicle
+//! Counts: per vehicle 5 + 4·6 + 16 = 45 vehicle DOFs; magnets: 2 sides × 2 kinds ×
+//! ((8N−1) full magnets × 2 DOFs plus 2 half magnets × 1 DOF) = 64N; total **109N DOFs**
+//! exactly (545 for 5 cars). Levitation poles 192N, guidance poles 48N + 2. The thesis' 101 per vehicle
 //! and 109N − 1 cannot both hold; this layout reproduces 109 per vehicle and the 8N
 //! magnet lengths per side of the measured loading timeline.
 //!

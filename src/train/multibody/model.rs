@@ -141,9 +141,7 @@ impl MultibodyModel {
             rows[0] = translation_row(mrows, r, 0);
             rows[1] = translation_row(mrows, r, 1);
             rows[2] = translation_row(mrows, r, 2);
-            for c in 3..COMPONENTS {
-                rows[c] = mrows[c].clone();
-            }
+            rows[3..COMPONENTS].clone_from_slice(&mrows[3..COMPONENTS]);
         }
         let mut own = Vec::new();
         for d in &b.dofs {
