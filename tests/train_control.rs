@@ -29,15 +29,17 @@ fn ten_dof(ctl: ControllerSpec, mode: ControlMode) -> Train {
 }
 
 /// Compare the gap of pole 0 from the nonlinear run with the linear model after the car
-/// body is released 0.05 mm low with frozen fluxes.
+/// body is released 0.05 mm low and pitched 1e-5 rad, with frozen fluxes.
 fn compare(t: Train, label: &str) {
     let mut t = t;
     let n = t.n_dofs();
     let a_stab = analyse(&t).unwrap();
     assert!(a_stab.stability.stable, "{label}: {:?}", a_stab.stability);
     let z = t.model.dof_index(0, Dof::Z).unwrap();
+    let pitch = t.model.dof_index(0, Dof::Pitch).unwrap();
     let mut u = vec![0.0; n];
     u[z] = -5e-5;
+    u[pitch] = 1e-5;
     let np = t.n_poles();
     t.set_state(&u, &vec![0.0; n], &vec![0.0; np], &vec![0.0; np])
         .unwrap();
@@ -47,6 +49,7 @@ fn compare(t: Train, label: &str) {
     // Linear: RK4 with a fine step.
     let mut x = DVector::zeros(layout.size);
     x[z] = -5e-5;
+    x[pitch] = 1e-5;
     let dt_l = 2e-5;
     let mut lin = Vec::new();
     let mut time = 0.0;
@@ -127,7 +130,36 @@ fn nonlinear_matches_linear_for_every_law_and_mode() {
         design_mass: None,
     };
     compare(ten_dof(lqr.clone(), ControlMode::PerPole), "LQR per pole");
-    compare(ten_dof(lqr, ControlMode::PerMagnet), "LQR per magnet");
+    compare(
+        ten_dof(lqr.clone(), ControlMode::PerMagnet),
+        "LQR per magnet",
+    );
+    compare(ten_dof(lqr, ControlMode::RigidMagnet), "LQR rigid magnet");
+    compare(
+        ten_dof(ControllerSpec::sml(), ControlMode::RigidMagnet),
+        "PD rigid magnet",
+    );
+    compare(
+        ten_dof(
+            ControllerSpec::VoltagePid {
+                kp: 4000.0,
+                ki: 2000.0,
+                kd: 2000.0,
+            },
+            ControlMode::RigidMagnet,
+        ),
+        "PID rigid magnet",
+    );
+    compare(
+        ten_dof(
+            ControllerSpec::CurrentPd {
+                kp: 3000.0,
+                kd: 20.0,
+            },
+            ControlMode::RigidMagnet,
+        ),
+        "current rigid magnet",
+    );
 }
 
 /// Steady gap error of one pole carrying an extra constant load `df` (N, downwards).

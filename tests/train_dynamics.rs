@@ -66,6 +66,36 @@ fn sml_vehicle_modes_are_stable_and_classified() {
     assert!(bounce.damping_ratio > 0.0 && bounce.damping_ratio < 0.2);
 }
 
+#[test]
+fn sml_control_modes_stability() {
+    use guideway::train::control::ControlMode;
+    use guideway::train::modes::stability;
+    let build = |mode| {
+        let sys = MagnetSystemSpec {
+            mode,
+            ..Default::default()
+        };
+        Train::build(&sml_train(1, &SmlParams::default()), &sys).unwrap()
+    };
+    assert!(stability(&build(ControlMode::PerPole)).unwrap().stable);
+    assert!(stability(&build(ControlMode::RigidMagnet)).unwrap().stable);
+    // Mean-gap control leaves every magnet's pitch to the springs; in the SML chain all
+    // bogies and magnets can pitch together without straining a corbel spring (the middle
+    // magnet of a bogie turns with it, the magnets between bogies the other way, by
+    // (1.548 + l_bc)/(1.548 − l_bc)), so only the
+    // soft secondary suspension resists the magnets' negative pitch stiffness: divergence.
+    let t = build(ControlMode::PerMagnet);
+    let s = stability(&t).unwrap();
+    assert!(!s.stable && s.warning.is_some());
+    let a = analyse(&t).unwrap();
+    let worst = a
+        .modes
+        .iter()
+        .max_by(|x, y| x.re.partial_cmp(&y.re).unwrap())
+        .unwrap();
+    assert!(worst.im == 0.0 && worst.re > 0.0);
+}
+
 fn irregularity(side: Side, s: f64) -> (f64, f64) {
     // A few wavelengths between 0.5 and 60 m, independent on each side, 0.3 mm.
     let ph = if side == Side::Left { 0.0 } else { 1.3 };

@@ -315,7 +315,8 @@ fn concentrated_and_per_magnet_models_equal_identical_poles() {
 fn ten_dof_car_on_four_magnets_per_pole_and_per_magnet_control() {
     // Per-magnet control sees only the mean gap, so a magnet's own pitch is held by its two
     // corbel springs against the negative magnetic stiffness kh Σx² (static divergence):
-    // stable only if 2 k c² > kh Σx². Per-pole control holds the pitch by itself.
+    // stable only if 2 k c² > kh Σx². Per-pole and rigid-magnet (mean + slope) control
+    // hold the pitch by themselves.
     let (mc, mm, c) = (20000.0, 603.0, 1.3);
     let f_pole = (mc + 4.0 * mm) * G / 48.0;
     let kh = 2.0 * f_pole / 0.010;
@@ -332,7 +333,11 @@ fn ten_dof_car_on_four_magnets_per_pole_and_per_magnet_control() {
             corbel: c,
             ..Default::default()
         });
-        for mode in [ControlMode::PerPole, ControlMode::PerMagnet] {
+        for mode in [
+            ControlMode::PerPole,
+            ControlMode::PerMagnet,
+            ControlMode::RigidMagnet,
+        ] {
             let t = Train::build(
                 &v,
                 &MagnetSystemSpec {
@@ -345,7 +350,7 @@ fn ten_dof_car_on_four_magnets_per_pole_and_per_magnet_control() {
             let total: f64 = t.bank.f0.iter().sum();
             assert!((total - (mc + 4.0 * mm) * G).abs() < 1e-6 * total);
             let a = analyse(&t).unwrap();
-            let expect = mode == ControlMode::PerPole || per_magnet_stable;
+            let expect = mode != ControlMode::PerMagnet || per_magnet_stable;
             assert_eq!(
                 a.stability.stable, expect,
                 "k = {k:e}, {mode:?}: {:?}",

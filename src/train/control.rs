@@ -50,8 +50,14 @@ pub enum ControlMode {
     #[default]
     PerPole,
     /// One controller per magnet, fed by the mean gap (and rate, current) of its poles;
-    /// every pole keeps its own coil and static bias.
+    /// every pole keeps its own coil and static bias. The magnet's own pitch (yaw) is then
+    /// not controlled: see [`ControlMode::RigidMagnet`].
     PerMagnet,
+    /// One controller per magnet acting on the rigid-magnet fit of its pole gaps (mean +
+    /// slope along x: heave and pitch, or lateral and yaw): each pole is driven by the
+    /// fitted error at its position, so pole-to-pole ripple is shared by the magnet's
+    /// poles while its pitch stays controlled. Integral action acts on the mean only.
+    RigidMagnet,
 }
 
 /// A compiled controller law (per standard pole).

@@ -14,6 +14,9 @@ pub struct Channel {
     pub start: usize,
     pub end: usize,
     pub law: ControlLaw,
+    /// Σ ξ² of the poles' offsets from the magnet centroid when the controller acts on the
+    /// rigid-magnet fit (mean + slope) of the gaps; 0 for mean-only or single poles.
+    pub sxx: f64,
 }
 
 /// The pole force law of one element.
@@ -32,6 +35,8 @@ pub struct ForceBank {
     pub channels: Vec<Channel>,
     /// σ per pole.
     pub size: Vec<f64>,
+    /// Offset ξ of each pole from its magnet's pole centroid, m.
+    pub xi: Vec<f64>,
     /// Reference gap h_ref (h0 for magnets, 0 for contacts).
     pub h_ref: Vec<f64>,
     /// Static state per pole.
@@ -71,6 +76,7 @@ impl ForceBank {
         law: Vec<ElementLaw>,
         channels: Vec<Channel>,
         size: Vec<f64>,
+        xi: Vec<f64>,
         f0: Vec<f64>,
     ) -> Self {
         let n = law.len();
@@ -94,6 +100,7 @@ impl ForceBank {
             .filter(|&p| matches!(law[p], ElementLaw::Contact { .. }))
             .collect();
         ForceBank {
+            xi,
             res,
             inv_2k,
             inv_4k,
@@ -133,21 +140,28 @@ impl ForceBank {
         self.law.is_empty()
     }
 
-    fn channel_means(
+    /// Channel means of (e, ė, Δi) and, for rigid-magnet channels, their slopes along x.
+    fn channel_inputs(
         &self,
         c: &Channel,
         gap: &[f64],
         rate: &[f64],
         current: &[f64],
-    ) -> (f64, f64, f64) {
+    ) -> ([f64; 3], [f64; 3]) {
         let n = (c.end - c.start) as f64;
-        let (mut e, mut ed, mut di) = (0.0, 0.0, 0.0);
+        let (mut m, mut sl) = ([0.0; 3], [0.0; 3]);
         for p in c.start..c.end {
-            e += gap[p] - self.h_ref[p];
-            ed += rate[p];
-            di += current[p] - self.i0[p];
+            let v = [gap[p] - self.h_ref[p], rate[p], current[p] - self.i0[p]];
+            for k in 0..3 {
+                m[k] += v[k];
+                sl[k] += self.xi[p] * v[k];
+            }
         }
-        (e / n, ed / n, di / n)
+        for k in 0..3 {
+            m[k] /= n;
+            sl[k] = if c.sxx > 0.0 { sl[k] / c.sxx } else { 0.0 };
+        }
+        (m, sl)
     }
 
     /// Controller output per standard pole for channel errors (e, ė, Δī) and integral z.
@@ -168,17 +182,19 @@ impl ForceBank {
             let ch = self.channels[ci];
             // The current feedback (LQR) uses the latest trial current: the coupled
             // iteration converges it to the implicit value.
-            let (e1, ed1, di1) = self.channel_means(&ch, gap, rate, &self.current_t);
-            self.chan_error_t[ci] = e1;
-            let z1 = self.integral[ci] + half * (self.chan_error[ci] + e1);
+            let (m, sl) = self.channel_inputs(&ch, gap, rate, &self.current_t);
+            self.chan_error_t[ci] = m[0];
+            let z1 = self.integral[ci] + half * (self.chan_error[ci] + m[0]);
             self.integral_t[ci] = z1;
-            let out = Self::law_output(&ch.law, e1, ed1, di1, z1);
+            let out = Self::law_output(&ch.law, m[0], m[1], m[2], z1);
+            // Rigid-magnet channels: the fitted error at each pole (integral on the mean).
+            let slope = Self::law_output(&ch.law, sl[0], sl[1], sl[2], 0.0);
             match ch.law {
                 ControlLaw::Voltage { .. } => {
                     for p in ch.start..ch.end {
                         let h = gap[p];
                         let r = self.res[p];
-                        let v1 = self.v0[p] + self.size[p] * out;
+                        let v1 = self.v0[p] + self.size[p] * (out + self.xi[p] * slope);
                         let rhs =
                             self.flux[p] + half * (self.voltage[p] - r * self.current[p] + v1);
                         let lam = rhs / (1.0 + half * r * h * self.inv_2k[p]);
@@ -191,7 +207,7 @@ impl ForceBank {
                 ControlLaw::Current { .. } => {
                     for p in ch.start..ch.end {
                         let h = gap[p];
-                        let i1 = self.i0[p] + out;
+                        let i1 = self.i0[p] + out + self.xi[p] * slope;
                         let lam = i1 / (h * self.inv_2k[p]);
                         self.voltage_t[p] = self.res[p] * i1 + (lam - self.flux[p]) / dt;
                         self.flux_t[p] = lam;
@@ -238,11 +254,13 @@ impl ForceBank {
                 self.flux[p] = em.flux(s, self.i0[p], em.h0);
                 self.current[p] = em.current(s, self.flux[p], gap[p]);
             }
-            let (e, ed, di) = self.channel_means(&ch, gap, rate, &self.current);
-            self.chan_error[ci] = e;
-            let out = Self::law_output(&ch.law, e, ed, di, 0.0);
+            let (m, sl) = self.channel_inputs(&ch, gap, rate, &self.current);
+            self.chan_error[ci] = m[0];
+            let out = Self::law_output(&ch.law, m[0], m[1], m[2], 0.0);
+            let slope = Self::law_output(&ch.law, sl[0], sl[1], sl[2], 0.0);
             for p in ch.start..ch.end {
                 let s = self.size[p];
+                let out = out + self.xi[p] * slope;
                 match ch.law {
                     ControlLaw::Voltage { .. } => {
                         self.voltage[p] = self.v0[p] + s * out;

@@ -4,7 +4,8 @@
 //! State x = [u (n); u̇ (n); Δλ of every voltage-driven pole; ∫e of every integrating
 //! controller]. With Δh_p = −g_p u, Δḣ_p = −g_p u̇:
 //! - voltage-driven pole: ΔF = (i0/h0) Δλ (F = λ²/4σK0), Δλ̇ = ΔV − σR0 Δi,
-//!   Δi = Δλ/L_p + (i0/h0) Δh, ΔV = σ(kp ē + ki z + kd ē̇ − kf Δī) (channel means);
+//!   Δi = Δλ/L_p + (i0/h0) Δh, ΔV = σ(kp ē + ki z + kd ē̇ − kf Δī) (channel means; for
+//!   rigid-magnet channels ē etc. are the fitted values mean + ξ_p·slope at the pole);
 //! - current-driven pole: ΔF = ki Δi − kh Δh with Δi = kp ē + kd ē̇;
 //! - contact: ΔF = k Δh + c Δḣ;
 //! - M ü = −K u − C u̇ + Σ g_p ΔF_p.
@@ -82,10 +83,18 @@ pub fn state_matrix(train: &Train) -> (DMatrix<f64>, StateLayout) {
         let mut e: Row = Vec::new();
         let mut ed: Row = Vec::new();
         let mut dibar: Row = Vec::new();
+        // Rigid-magnet channels: slopes of the fit along x (error at pole p: mean + ξ_p slope).
+        let (mut se, mut sed, mut sdi): (Row, Row, Row) = (Vec::new(), Vec::new(), Vec::new());
         for p in ch.start..ch.end {
             e.extend(scaled(&dh[p], w));
             ed.extend(scaled(&dhd[p], w));
             dibar.extend(scaled(&di[p], w));
+            if ch.sxx > 0.0 {
+                let ws = bank.xi[p] / ch.sxx;
+                se.extend(scaled(&dh[p], ws));
+                sed.extend(scaled(&dhd[p], ws));
+                sdi.extend(scaled(&di[p], ws));
+            }
         }
         if let Some(z) = integral_index[c] {
             for &(i, v) in &e {
@@ -94,6 +103,7 @@ pub fn state_matrix(train: &Train) -> (DMatrix<f64>, StateLayout) {
         }
         for p in ch.start..ch.end {
             let s = bank.size[p];
+            let xi = bank.xi[p];
             match ch.law {
                 ControlLaw::Voltage { kp, ki, kd, kf } => {
                     let k = flux_index[p].expect("voltage pole has a flux state");
@@ -101,6 +111,9 @@ pub fn state_matrix(train: &Train) -> (DMatrix<f64>, StateLayout) {
                     rowv.extend(scaled(&e, s * kp));
                     rowv.extend(scaled(&ed, s * kd));
                     rowv.extend(scaled(&dibar, -s * kf));
+                    rowv.extend(scaled(&se, s * kp * xi));
+                    rowv.extend(scaled(&sed, s * kd * xi));
+                    rowv.extend(scaled(&sdi, -s * kf * xi));
                     if let Some(z) = integral_index[c] {
                         rowv.push((z, s * ki));
                     }
@@ -115,6 +128,8 @@ pub fn state_matrix(train: &Train) -> (DMatrix<f64>, StateLayout) {
                     let khf = 2.0 * bank.f0[p] / em.h0;
                     force[p].extend(scaled(&e, kif * kp));
                     force[p].extend(scaled(&ed, kif * kd));
+                    force[p].extend(scaled(&se, kif * kp * xi));
+                    force[p].extend(scaled(&sed, kif * kd * xi));
                     force[p].extend(scaled(&dh[p], -khf));
                 }
             }

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 type C64 = Complex<f64>;
 
 /// Kinetic share below which a mode is a coil (electrical) mode.
-pub const COIL_SHARE: f64 = 0.01;
+pub const COIL_SHARE: f64 = 0.001;
 
 /// One eigenvalue (of a conjugate pair, Im ≥ 0) and what moves in it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -36,8 +36,9 @@ pub struct Mode {
     pub component: String,
     /// Readable label, e.g. "car bounce", "lev_magnet z", "coil".
     pub label: String,
-    /// Kinetic energy / (kinetic + coil magnetic energy) of the mode; below
-    /// [`COIL_SHARE`] the mode is labelled "coil".
+    /// Kinetic energy / (kinetic + coil magnetic energy) of the mode, the kinetic part
+    /// taken at no less than the coil bandwidth R0/L0; below [`COIL_SHARE`] the mode is
+    /// labelled "coil".
     pub mechanical_share: f64,
 }
 
@@ -182,7 +183,10 @@ fn classify(train: &Train, layout: &StateLayout, lam: C64, x: &[C64]) -> Mode {
     let model = &train.model;
     let em = train.bank.em;
     let u = &x[..layout.n_dofs];
-    let w2 = lam.norm_sqr();
+    // Kinetic energy vanishes with |λ|² for slow (creep, divergence) modes, which are
+    // still mechanical: weigh motion at no less than the coil bandwidth R0/L0.
+    let w_coil = em.r0 / em.nominal_inductance();
+    let w2 = lam.norm_sqr().max(w_coil * w_coil);
     // Kinetic energy per body and component: ½ |λ|² w_c |q_c|².
     let mut body_e = vec![[0.0; COMPONENTS]; model.bodies.len()];
     for (b, body) in model.bodies.iter().enumerate() {

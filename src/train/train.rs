@@ -159,6 +159,7 @@ impl Train {
         let mut channels = Vec::new();
         let mut support = Vec::new();
         let mut bias = Vec::new();
+        let mut xi = Vec::new();
         for m in &vehicle.magnets {
             let body = model.body_index(&m.body).ok_or_else(|| {
                 TrainError::InvalidSpec(format!("magnet '{}': unknown body '{}'", m.name, m.body))
@@ -206,6 +207,7 @@ impl Train {
                     size,
                 });
                 law.push(ElementLaw::Magnet { channel: 0 });
+                xi.push(dx - offsets.iter().sum::<f64>() / offsets.len() as f64);
                 support.push(spec.support_stiffness * size);
                 bias.push(if kind == PoleKind::Guidance {
                     em.force(size, gbias, em.h0)
@@ -224,19 +226,26 @@ impl Train {
                             start: p,
                             end: p + 1,
                             law: ctl,
+                            sxx: 0.0,
                         });
                     }
                 }
-                ControlMode::PerMagnet => {
+                ControlMode::PerMagnet | ControlMode::RigidMagnet => {
                     for l in law.iter_mut().take(end).skip(start) {
                         *l = ElementLaw::Magnet {
                             channel: channels.len(),
                         };
                     }
+                    let sxx = if spec.mode == ControlMode::RigidMagnet {
+                        xi[start..end].iter().map(|x| x * x).sum()
+                    } else {
+                        0.0
+                    };
                     channels.push(Channel {
                         start,
                         end,
                         law: ctl,
+                        sxx,
                     });
                 }
             }
@@ -289,13 +298,14 @@ impl Train {
                 stiffness: c.stiffness,
                 damping: c.damping,
             });
+            xi.push(0.0);
             support.push(c.stiffness);
             bias.push(0.0);
         }
 
         let sol = statics::solve_statics(&model, &poles, &rows, &support, &bias)?;
         let sizes: Vec<f64> = poles.iter().map(|p| p.size).collect();
-        let bank = ForceBank::new(em, law, channels, sizes, sol.pole_force.clone());
+        let bank = ForceBank::new(em, law, channels, sizes, xi, sol.pole_force.clone());
         let report = statics::report(&model, &poles, &rows, &sol, em.nominal_force, &bank.i0);
 
         let n = model.n_dofs();
