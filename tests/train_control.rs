@@ -209,3 +209,42 @@ fn pd_has_the_closed_form_static_error_and_pid_removes_it() {
     );
     assert!(e_pid.abs() < 0.01 * e_pd.abs(), "PID error {e_pid:e}");
 }
+
+#[test]
+fn pole_force_derivative_matches_finite_differences() {
+    let dt = 1e-4;
+    for ctl in [
+        ControllerSpec::sml(),
+        ControllerSpec::VoltagePid {
+            kp: 4000.0,
+            ki: 2000.0,
+            kd: 2000.0,
+        },
+        ControllerSpec::CurrentPd {
+            kp: 3000.0,
+            kd: 20.0,
+        },
+    ] {
+        let mut t = ten_dof(ctl.clone(), ControlMode::PerPole);
+        let np = t.n_poles();
+        let h: Vec<f64> = (0..np).map(|p| 0.010 + 1e-5 * (p as f64).sin()).collect();
+        let rate = |h: &[f64]| -> Vec<f64> { h.iter().map(|x| 2.0 / dt * (x - 0.010)).collect() };
+        t.update_poles(dt, &h, &rate(&h));
+        let f0 = t.trial_forces().to_vec();
+        let mut d = vec![0.0; np];
+        t.pole_force_derivative(dt, &mut d);
+        let eps = 1e-9;
+        let mut hp = h.clone();
+        for p in [0, 7, 30] {
+            hp[p] += eps;
+            t.update_poles(dt, &hp, &rate(&hp));
+            let fd = (t.trial_forces()[p] - f0[p]) / eps;
+            hp[p] -= eps;
+            assert!(
+                (fd - d[p]).abs() < 1e-4 * d[p].abs(),
+                "{ctl:?} pole {p}: fd {fd} vs {}",
+                d[p]
+            );
+        }
+    }
+}

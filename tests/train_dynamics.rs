@@ -254,3 +254,29 @@ fn a_closing_gap_is_a_typed_error_with_time_and_pole() {
         e => panic!("expected GapClosed, got {e}"),
     }
 }
+
+#[test]
+fn a_shifted_rigid_guideway_shifts_the_train_rigidly() {
+    // Translation invariance: a guideway 0.1 mm higher and 0.1 mm to the left (both rails)
+    // carries the same loads, so the train settles 0.1 mm up and left with every gap back
+    // at h0 (the start has the coils' static flux over the shifted gaps).
+    let mut t = sml(1);
+    let (dy, dz) = (1e-4, 1e-4);
+    let opts = RigidRunOptions {
+        dt: 1e-3,
+        ..Default::default()
+    };
+    let mut run = RigidRun::new(&mut t, move |_s: Side, _x: f64| (dy, dz), opts).unwrap();
+    run.run(14_000, |_| {}).unwrap();
+    let car = run.train.body("car1").unwrap();
+    let m = run.train.model.body_motion(car, &run.train.state().u);
+    assert!((m[2] / dz - 1.0).abs() < 0.03, "car z {}", m[2]);
+    assert!((m[1] / dy - 1.0).abs() < 0.03, "car y {}", m[1]);
+    let gmax = run
+        .train
+        .bank
+        .gap
+        .iter()
+        .fold(0.0f64, |a, h| a.max((h - 0.010).abs()));
+    assert!(gmax < 0.03 * dz, "gap error {gmax}");
+}

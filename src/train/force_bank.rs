@@ -224,6 +224,51 @@ impl ForceBank {
         }
     }
 
+    /// Diagonal sensitivity ∂F'_p/∂h'_p of the last [`ForceBank::update`] (trial state),
+    /// with the gap rate tied to the gap by `rate_per_gap` = ∂ḣ'/∂h' (2/dt for Newmark's
+    /// average acceleration). Exact for per-pole channels; for magnet-level channels only
+    /// the pole's own share (1/n of the mean) is kept. For a Newton step of the coupled
+    /// iteration: ΔF ≈ diag(out) Δh.
+    pub fn force_gap_derivative(&self, dt: f64, rate_per_gap: f64, out: &mut [f64]) {
+        let half = 0.5 * dt;
+        for ch in &self.channels {
+            let n = (ch.end - ch.start) as f64;
+            for p in ch.start..ch.end {
+                let w = 1.0 / n
+                    + if ch.sxx > 0.0 {
+                        self.xi[p] * self.xi[p] / ch.sxx
+                    } else {
+                        0.0
+                    };
+                let h = self.gap_t[p];
+                match ch.law {
+                    ControlLaw::Voltage { kp, ki, kd, .. } => {
+                        let s = self.size[p];
+                        let r = self.res[p];
+                        let den = 1.0 + half * r * h * self.inv_2k[p];
+                        let lam = self.flux_t[p];
+                        // dV'/dh' through e, ė and the integral; the LQR current feedback
+                        // (lagged one iteration in `update`) is left out.
+                        let dv = s * w * (kp + kd * rate_per_gap + ki * half);
+                        let dlam = (half * dv - lam * half * r * self.inv_2k[p]) / den;
+                        out[p] = 2.0 * lam * self.inv_4k[p] * dlam;
+                    }
+                    ControlLaw::Current { kp, kd } => {
+                        let i = self.current_t[p];
+                        let di = w * (kp + kd * rate_per_gap);
+                        let k0s = 1.0 / (4.0 * self.inv_4k[p]);
+                        out[p] = 2.0 * k0s * i / (h * h) * di - 2.0 * k0s * i * i / (h * h * h);
+                    }
+                }
+            }
+        }
+        for &p in &self.contacts {
+            if let ElementLaw::Contact { stiffness, damping } = self.law[p] {
+                out[p] = stiffness + damping * rate_per_gap;
+            }
+        }
+    }
+
     /// Accept the trial states as the states at the new time.
     pub fn commit(&mut self) {
         std::mem::swap(&mut self.flux, &mut self.flux_t);

@@ -17,8 +17,10 @@
 //!   1-DOF pole, 2-DOF quarter car, 10-DOF car + 4 magnets, wheel–rail sprung mass,
 //!   car body on ground springs.
 //! - [`magnet`] (flux-form pole physics), [`control`] ([`ControllerSpec`]: voltage PD
-//!   (source law), voltage PID, current PD, LQR via [`lqr`]; per pole or per magnet),
-//!   [`force_bank`] (coil/controller states per pole, allocation-free update).
+//!   (source law), voltage PID, current PD, LQR via [`lqr`]; [`ControlMode`] per pole
+//!   (default), per magnet on the mean gap, or per magnet on the rigid-magnet fit
+//!   (mean + slope)), [`force_bank`] (coil/controller states per pole, allocation-free
+//!   update, diagonal ∂F/∂h for Newton).
 //! - [`train::Train`]: built train = model + poles + coils + static preload + Newmark
 //!   ([`newmark`]); the train side of the coupled solver. [`statics`]: equilibrium.
 //! - [`linear`] + [`modes`]: linearised state space, eigenvalues classified (car bounce,
@@ -44,6 +46,7 @@
 //!     }
 //!     t.solve_bodies(&forces);                 // bodies consistent with final forces
 //!     t.check_gaps(time)?;                     // typed GapClosed / GapOpened / Diverged
+//!     // (Newton instead of fixed point: t.pole_force_derivative(dt, &mut dfdh))
 //!     t.commit_step();
 //! }
 //! ```
@@ -65,6 +68,13 @@
 //! 192 N levitation poles (8N magnet lengths per side, a uniform comb) and 48 N + 2
 //! guidance poles. The thesis' 101 DOFs/vehicle and 109N − 1 are not consistent with
 //! its own topology; this layout follows physics.md §1.
+//!
+//! # Control modes on the SML chain
+//! Per-pole control and rigid-magnet control are stable. Mean-gap per-magnet control
+//! (as literally specified) diverges: all bogies and magnets can pitch together without
+//! straining a corbel spring (a bogie's middle magnet turns with it, the magnets between
+//! bogies the other way), so only the soft secondary suspension resists the magnets'
+//! negative pitch stiffness; [`modes::stability`] reports it as a warning.
 //!
 //! # Static equilibrium
 //! Rigid-gap limit (every pole a stiff support while bodies settle under gravity),

@@ -443,6 +443,13 @@ impl Train {
         &self.bank.force_t
     }
 
+    /// ∂F/∂h per pole at the trial state of the last [`Train::update_poles`], the gap
+    /// rate following the gap as in Newmark (ḣ' = 2/dt · h' + …): the diagonal of the
+    /// pole-force Jacobian for a Newton step of the coupled iteration.
+    pub fn pole_force_derivative(&self, dt: f64, out: &mut [f64]) {
+        self.bank.force_gap_derivative(dt, 2.0 / dt, out);
+    }
+
     /// Trial pole forces of the last [`Train::update_poles`].
     pub fn trial_forces(&self) -> &[f64] {
         &self.bank.force_t
