@@ -113,3 +113,36 @@ fn small_vehicles_carry_their_weight() {
     assert!((t.bank.f0[0] - 1.1e4 * G).abs() < 1e-6);
     assert_eq!(t.poles[0].side, Side::Left);
 }
+
+#[test]
+fn guidance_bias_is_a_parameter() {
+    let sys = MagnetSystemSpec {
+        guidance_bias_current: Some(10.0),
+        ..Default::default()
+    };
+    let t = Train::build(&sml_train(1, &SmlParams::default()), &sys).unwrap();
+    let expect = 9.161e-4 * (10.0f64 / 0.010).powi(2);
+    for (k, p) in t.poles.iter().enumerate() {
+        if p.kind == PoleKind::Guidance {
+            assert!((t.bank.f0[k] / p.size - expect).abs() < 1e-6 * expect);
+            assert!((t.bank.i0[k] - 10.0).abs() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn nan_gaps_are_a_typed_divergence() {
+    let mut t = Train::build(
+        &sml_train(1, &SmlParams::default()),
+        &MagnetSystemSpec::default(),
+    )
+    .unwrap();
+    t.set_time_step(1e-4).unwrap();
+    let np = t.n_poles();
+    let mut h = vec![0.010; np];
+    h[5] = f64::NAN;
+    t.update_poles(1e-4, &h, &vec![0.0; np]);
+    assert!(
+        matches!(t.check_gaps(0.5), Err(guideway::train::error::TrainError::Diverged { time }) if time == 0.5)
+    );
+}

@@ -154,9 +154,13 @@ impl<'a, I: Irregularity> RigidRun<'a, I> {
         while it < self.opts.max_iterations {
             it += 1;
             self.train.solve_bodies(&self.forces);
-            self.train
-                .trial_gaps(&self.rail, &self.rail_rate, &mut self.gaps, &mut self.rates);
-            let f = self.train.update_poles(dt, &self.gaps, &self.rates);
+            let f = self.train.evaluate_poles(
+                dt,
+                &self.rail,
+                &self.rail_rate,
+                &mut self.gaps,
+                &mut self.rates,
+            );
             self.forces.copy_from_slice(f);
             if it > 1 {
                 residual = self

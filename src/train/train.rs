@@ -450,6 +450,21 @@ impl Train {
         self.bank.force_gap_derivative(dt, 2.0 / dt, out);
     }
 
+    /// Gaps, rates and trial pole forces for the trial body state in one call: the train
+    /// side of one coupled iteration (see [`Train::trial_gaps`], [`Train::update_poles`]).
+    pub fn evaluate_poles(
+        &mut self,
+        dt: f64,
+        rail: &[f64],
+        rail_rate: &[f64],
+        gaps: &mut [f64],
+        rates: &mut [f64],
+    ) -> &[f64] {
+        self.pole_gaps(&self.trial, rail, rail_rate, gaps, rates);
+        self.bank.update(dt, gaps, rates);
+        &self.bank.force_t
+    }
+
     /// Trial pole forces of the last [`Train::update_poles`].
     pub fn trial_forces(&self) -> &[f64] {
         &self.bank.force_t
