@@ -3,8 +3,8 @@
 //!
 //! Each step iterates body solve → gaps → coil/controller update until the gaps change
 //! by less than `tolerance` (the magnet force depends on the gap through the flux and
-//! the controller's ḣ term). The irregularity rate is the backward difference over the
-//! step, so a stepped (stator) irregularity enters the Kd term consistently.
+//! the controller's ḣ term). The irregularity rate is a centred difference over one
+//! step of travel, so a stepped (stator) irregularity enters the Kd term consistently.
 
 use crate::track::alignment::Side;
 use crate::train::error::{TrainError, TrainResult};
@@ -131,14 +131,31 @@ impl<'a, I: Irregularity> RigidRun<'a, I> {
         }
     }
 
+    /// Rate of the rail-side term by a centred difference over one step of travel,
+    /// (r(s + v dt/2) − r(s − v dt/2)) / dt: second order for smooth profiles, and a
+    /// stepped (stator) profile gives one pulse whose trapezoidal integral is the step.
+    fn fill_rail_rate(&mut self, t: f64) {
+        let dt = self.opts.dt;
+        let half = 0.5 * self.opts.speed * dt;
+        let sref = self.opts.s0 + self.opts.speed * t;
+        for (p, pole) in self.train.poles.iter().enumerate() {
+            if half == 0.0 {
+                self.rail_rate[p] = 0.0;
+                continue;
+            }
+            let s = sref + pole.x;
+            let (ya, za) = self.irr.at(pole.side, s + half);
+            let (yb, zb) = self.irr.at(pole.side, s - half);
+            self.rail_rate[p] = (pole.project(ya, za) - pole.project(yb, zb)) / dt;
+        }
+    }
+
     /// Advance one time step.
     pub fn step(&mut self) -> TrainResult<StepInfo> {
         let dt = self.opts.dt;
         let t1 = self.train.time() + dt;
         self.fill_rail(t1);
-        for p in 0..self.rail.len() {
-            self.rail_rate[p] = (self.rail[p] - self.rail_prev[p]) / dt;
-        }
+        self.fill_rail_rate(t1);
         self.train.begin_step()?;
         // Predictor: linear extrapolation of the pole forces.
         for ((f, &now), &before) in self
