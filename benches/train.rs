@@ -1,18 +1,52 @@
 //! One coupled step of a 5-car SML train (545 DOFs, 1202 poles) on a rigid, irregular
 //! guideway at 430 km/h: body solve, gaps, coil/controller update, iterated to converge.
+//! The irregularity is a sampled profile (0.01 m grid, linear interpolation), as the
+//! track's irregularity samples will be.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use guideway::track::alignment::Side;
-use guideway::train::rigid_run::{RigidRun, RigidRunOptions};
+use guideway::train::rigid_run::{Irregularity, RigidRun, RigidRunOptions};
 use guideway::train::sml::{sml_train, SmlParams};
 use guideway::train::train::{MagnetSystemSpec, Train};
 
-fn irregularity(side: Side, s: f64) -> (f64, f64) {
-    let ph = if side == Side::Left { 0.0 } else { 1.0 };
-    (
-        0.2e-3 * (0.7 * s + ph).sin(),
-        0.3e-3 * (2.3 * s + ph).sin() + 0.1e-3 * (12.0 * s).cos(),
-    )
+struct Sampled {
+    step: f64,
+    left: Vec<(f64, f64)>,
+    right: Vec<(f64, f64)>,
+}
+
+impl Sampled {
+    fn new(length: f64, step: f64) -> Self {
+        let n = (length / step) as usize + 2;
+        let f = |s: f64, ph: f64| {
+            (
+                0.2e-3 * (0.7 * s + ph).sin(),
+                0.3e-3 * (2.3 * s + ph).sin() + 0.1e-3 * (12.0 * s).cos(),
+            )
+        };
+        Self {
+            step,
+            left: (0..n).map(|k| f(k as f64 * step, 0.0)).collect(),
+            right: (0..n).map(|k| f(k as f64 * step, 1.0)).collect(),
+        }
+    }
+}
+
+impl Irregularity for Sampled {
+    fn at(&self, side: Side, s: f64) -> (f64, f64) {
+        let t = if side == Side::Left {
+            &self.left
+        } else {
+            &self.right
+        };
+        let x = (s / self.step).clamp(0.0, (t.len() - 2) as f64);
+        let k = x as usize;
+        let w = x - k as f64;
+        (
+            t[k].0 + w * (t[k + 1].0 - t[k].0),
+            t[k].1 + w * (t[k + 1].1 - t[k].1),
+        )
+    }
 }
 
 fn bench_step(c: &mut Criterion) {
@@ -27,7 +61,7 @@ fn bench_step(c: &mut Criterion) {
         s0: 200.0,
         ..Default::default()
     };
-    let mut run = RigidRun::new(&mut train, irregularity, opts).unwrap();
+    let mut run = RigidRun::new(&mut train, Sampled::new(2000.0, 0.01), opts).unwrap();
     // Get past the start so the iteration count is typical.
     for _ in 0..200 {
         run.step().unwrap();

@@ -79,6 +79,38 @@ fn sml_control_modes_stability() {
     };
     assert!(stability(&build(ControlMode::PerPole)).unwrap().stable);
     assert!(stability(&build(ControlMode::RigidMagnet)).unwrap().stable);
+    // The source's comparison model (one concentrated force per magnet) and the other
+    // laws are stable on the SML vehicle too.
+    use guideway::train::control::ControllerSpec;
+    use guideway::train::train::ForceModel;
+    let lqr = ControllerSpec::Lqr {
+        q: [1e8, 1e3, 1.0],
+        r: 1.0,
+        design_mass: None,
+    };
+    let cur = ControllerSpec::CurrentPd {
+        kp: 3000.0,
+        kd: 20.0,
+    };
+    for sys in [
+        MagnetSystemSpec {
+            force_model: ForceModel::Concentrated,
+            ..Default::default()
+        },
+        MagnetSystemSpec {
+            levitation: lqr.clone(),
+            guidance: lqr,
+            ..Default::default()
+        },
+        MagnetSystemSpec {
+            levitation: cur.clone(),
+            guidance: cur,
+            ..Default::default()
+        },
+    ] {
+        let t = Train::build(&sml_train(1, &SmlParams::default()), &sys).unwrap();
+        assert!(stability(&t).unwrap().stable, "{sys:?}");
+    }
     // Mean-gap control leaves every magnet's pitch to the springs; in the SML chain all
     // bogies and magnets can pitch together without straining a corbel spring (the middle
     // magnet of a bogie turns with it, the magnets between bogies the other way, by

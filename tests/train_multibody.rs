@@ -345,3 +345,35 @@ fn bad_specs_give_clear_errors() {
     .unwrap_err();
     assert!(matches!(e, TrainError::NotSupported(_)));
 }
+
+#[test]
+fn skyline_solve_matches_dense_cholesky() {
+    use guideway::train::multibody::skyline::Skyline;
+    use rand::RngExt;
+    use rand::SeedableRng;
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+    let n = 60;
+    // Sparse SPD: random sparse B, A = Bᵀ B + I, with a random symmetric pattern.
+    let mut b = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for i in 0..n {
+        for _ in 0..3 {
+            let j = rng.random_range(0..n);
+            b[(i, j)] = rng.random_range(-1.0..1.0);
+        }
+    }
+    let a = b.transpose() * &b + nalgebra::DMatrix::<f64>::identity(n, n);
+    let x: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+    let rhs = &a * DVector::from_column_slice(&x);
+    let mut sol = rhs.as_slice().to_vec();
+    let mut sky = Skyline::factor(&a).unwrap();
+    sky.solve_in_place(&mut sol);
+    let err = sol
+        .iter()
+        .zip(&x)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(err < 1e-10, "skyline error {err}");
+    // Not positive definite: a typed error, not a panic.
+    let bad = -a;
+    assert!(Skyline::factor(&bad).is_err());
+}
