@@ -229,15 +229,15 @@ fn pole_force_derivative_matches_finite_differences() {
         let np = t.n_poles();
         let h: Vec<f64> = (0..np).map(|p| 0.010 + 1e-5 * (p as f64).sin()).collect();
         let rate = |h: &[f64]| -> Vec<f64> { h.iter().map(|x| 2.0 / dt * (x - 0.010)).collect() };
-        t.update_poles(dt, &h, &rate(&h));
+        t.update_poles(dt, &h, &rate(&h)).unwrap();
         let f0 = t.trial_forces().to_vec();
         let mut d = vec![0.0; np];
-        t.pole_force_derivative(dt, &mut d);
+        t.pole_force_derivative(dt, &mut d).unwrap();
         let eps = 1e-9;
         let mut hp = h.clone();
         for p in [0, 7, 30] {
             hp[p] += eps;
-            t.update_poles(dt, &hp, &rate(&hp));
+            t.update_poles(dt, &hp, &rate(&hp)).unwrap();
             let fd = (t.trial_forces()[p] - f0[p]) / eps;
             hp[p] -= eps;
             assert!(

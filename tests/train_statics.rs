@@ -141,7 +141,8 @@ fn nan_gaps_are_a_typed_divergence() {
     let np = t.n_poles();
     let mut h = vec![0.010; np];
     h[5] = f64::NAN;
-    t.update_poles(1e-4, &h, &vec![0.0; np]);
+    t.update_poles(1e-4, &h, &vec![0.0; np]).unwrap();
+    assert!(t.update_poles(1e-4, &h[1..], &vec![0.0; np]).is_err());
     assert!(
         matches!(t.check_gaps(0.5), Err(guideway::train::error::TrainError::Diverged { time }) if time == 0.5)
     );

@@ -170,14 +170,14 @@ impl<'a, I: Irregularity> RigidRun<'a, I> {
         let mut it = 0;
         while it < self.opts.max_iterations {
             it += 1;
-            self.train.solve_bodies(&self.forces);
+            self.train.solve_bodies(&self.forces)?;
             let f = self.train.evaluate_poles(
                 dt,
                 &self.rail,
                 &self.rail_rate,
                 &mut self.gaps,
                 &mut self.rates,
-            );
+            )?;
             self.forces.copy_from_slice(f);
             if it > 1 {
                 residual = self
@@ -203,6 +203,8 @@ impl<'a, I: Irregularity> RigidRun<'a, I> {
                 residual,
             });
         }
+        // Bodies consistent with the final forces (exact momentum balance per step).
+        self.train.solve_bodies(&self.forces)?;
         self.forces_prev.copy_from_slice(self.train.forces());
         self.train.commit_step();
         self.rail_prev.copy_from_slice(&self.rail);

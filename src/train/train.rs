@@ -164,9 +164,17 @@ impl Train {
             let body = model.body_index(&m.body).ok_or_else(|| {
                 TrainError::InvalidSpec(format!("magnet '{}': unknown body '{}'", m.name, m.body))
             })?;
-            if m.pole_offsets.is_empty() || !(m.pole_size.is_finite() && m.pole_size > 0.0) {
+            let finite = m
+                .centre
+                .iter()
+                .chain(&m.pole_offsets)
+                .all(|x| x.is_finite());
+            if m.pole_offsets.is_empty()
+                || !finite
+                || !(m.pole_size.is_finite() && m.pole_size > 0.0)
+            {
                 return Err(TrainError::InvalidSpec(format!(
-                    "magnet '{}' needs at least one pole and a positive pole size",
+                    "magnet '{}' needs at least one pole, finite positions and a positive pole size",
                     m.name
                 )));
             }
@@ -261,6 +269,12 @@ impl Train {
             let body = model.body_index(&c.body).ok_or_else(|| {
                 TrainError::InvalidSpec(format!("contact '{}': unknown body '{}'", c.name, c.body))
             })?;
+            if !c.at.iter().all(|x| x.is_finite()) {
+                return Err(TrainError::InvalidSpec(format!(
+                    "contact '{}': position must be finite",
+                    c.name
+                )));
+            }
             if !(c.stiffness.is_finite()
                 && c.stiffness > 0.0
                 && c.damping.is_finite()
@@ -404,11 +418,22 @@ impl Train {
     }
 
     /// Trial body state at t + dt for the pole forces `forces` (one per pole).
-    pub fn solve_bodies(&mut self, forces: &[f64]) {
+    pub fn solve_bodies(&mut self, forces: &[f64]) -> TrainResult<()> {
+        check_len("forces", forces.len(), self.poles.len())?;
+        let integ = self
+            .integrator
+            .as_mut()
+            .ok_or_else(|| TrainError::InvalidSpec("call set_time_step before stepping".into()))?;
         self.gt.mul_into(forces, &mut self.gen_force);
-        if let Some(integ) = &mut self.integrator {
-            integ.solve(&self.state, &self.gen_force, &mut self.trial);
+        integ.solve(&self.state, &self.gen_force, &mut self.trial);
+        Ok(())
+    }
+
+    fn check_pole_buffers(&self, bufs: &[(&'static str, usize)]) -> TrainResult<()> {
+        for &(name, len) in bufs {
+            check_len(name, len, self.poles.len())?;
         }
+        Ok(())
     }
 
     /// Gaps and gap rates of every pole for a body state and rail-side inputs:
@@ -421,33 +446,55 @@ impl Train {
         rail_rate: &[f64],
         gaps: &mut [f64],
         rates: &mut [f64],
-    ) {
+    ) -> TrainResult<()> {
+        check_len("state", state.u.len().min(state.v.len()), self.n_dofs())?;
+        self.check_pole_buffers(&[
+            ("rail", rail.len()),
+            ("rail_rate", rail_rate.len()),
+            ("gaps", gaps.len()),
+            ("rates", rates.len()),
+        ])?;
         self.g.mul_into(&state.u, gaps);
         self.g.mul_into(&state.v, rates);
         for p in 0..gaps.len() {
             gaps[p] = self.bank.h_ref[p] + rail[p] - gaps[p];
             rates[p] = rail_rate[p] - rates[p];
         }
+        Ok(())
     }
 
     /// Gaps/rates for the trial state (convenience for the coupled iteration).
-    pub fn trial_gaps(&self, rail: &[f64], rail_rate: &[f64], gaps: &mut [f64], rates: &mut [f64]) {
+    pub fn trial_gaps(
+        &self,
+        rail: &[f64],
+        rail_rate: &[f64],
+        gaps: &mut [f64],
+        rates: &mut [f64],
+    ) -> TrainResult<()> {
         self.pole_gaps(&self.trial, rail, rail_rate, gaps, rates)
     }
 
     /// Advance coils and controllers from the committed state over dt to trial gaps and
     /// rates; returns the trial pole forces (on the vehicle, along each pole's direction;
     /// the rail gets the opposite).
-    pub fn update_poles(&mut self, dt: f64, gaps: &[f64], rates: &[f64]) -> &[f64] {
+    pub fn update_poles(&mut self, dt: f64, gaps: &[f64], rates: &[f64]) -> TrainResult<&[f64]> {
+        self.check_pole_buffers(&[("gaps", gaps.len()), ("rates", rates.len())])?;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(TrainError::InvalidSpec(format!(
+                "time step must be positive, got {dt}"
+            )));
+        }
         self.bank.update(dt, gaps, rates);
-        &self.bank.force_t
+        Ok(&self.bank.force_t)
     }
 
     /// ∂F/∂h per pole at the trial state of the last [`Train::update_poles`], the gap
     /// rate following the gap as in Newmark (ḣ' = 2/dt · h' + …): the diagonal of the
     /// pole-force Jacobian for a Newton step of the coupled iteration.
-    pub fn pole_force_derivative(&self, dt: f64, out: &mut [f64]) {
+    pub fn pole_force_derivative(&self, dt: f64, out: &mut [f64]) -> TrainResult<()> {
+        self.check_pole_buffers(&[("out", out.len())])?;
         self.bank.force_gap_derivative(dt, 2.0 / dt, out);
+        Ok(())
     }
 
     /// Gaps, rates and trial pole forces for the trial body state in one call: the train
@@ -459,10 +506,9 @@ impl Train {
         rail_rate: &[f64],
         gaps: &mut [f64],
         rates: &mut [f64],
-    ) -> &[f64] {
-        self.pole_gaps(&self.trial, rail, rail_rate, gaps, rates);
-        self.bank.update(dt, gaps, rates);
-        &self.bank.force_t
+    ) -> TrainResult<&[f64]> {
+        self.pole_gaps(&self.trial, rail, rail_rate, gaps, rates)?;
+        self.update_poles(dt, gaps, rates)
     }
 
     /// Trial pole forces of the last [`Train::update_poles`].
@@ -533,7 +579,7 @@ impl Train {
         self.state.v.copy_from_slice(v);
         let mut gaps = vec![0.0; self.n_poles()];
         let mut rates = vec![0.0; self.n_poles()];
-        self.pole_gaps(&self.state.clone(), rail, rail_rate, &mut gaps, &mut rates);
+        self.pole_gaps(&self.state.clone(), rail, rail_rate, &mut gaps, &mut rates)?;
         self.bank.reset_to(&gaps, &rates);
         let mut f = vec![0.0; n];
         self.gt.mul_into(&self.bank.force, &mut f);
