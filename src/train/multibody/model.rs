@@ -111,10 +111,11 @@ impl MultibodyModel {
         if self.index.contains_key(&b.name) {
             return Err(bad("the name is used twice"));
         }
-        if !(b.mass.is_finite() && b.mass >= 0.0)
-            || !finite3(b.inertia)
-            || b.inertia.iter().any(|&j| j < 0.0)
-        {
+        let valid = b.mass.is_finite()
+            && b.mass >= 0.0
+            && finite3(b.inertia)
+            && b.inertia.iter().all(|&j| j >= 0.0);
+        if !valid {
             return Err(bad("mass and inertia must be finite and non-negative"));
         }
         if !finite3(b.position) {
