@@ -377,3 +377,31 @@ fn skyline_solve_matches_dense_cholesky() {
     let bad = -a;
     assert!(Skyline::factor(&bad).is_err());
 }
+
+#[test]
+fn body_loads_and_rigid_motion_helpers() {
+    let spec = sml_train(1, &SmlParams::default());
+    let m = MultibodyModel::build(&spec).unwrap();
+    // Gravity = Σ Tᵀ (0, 0, −m g) over the bodies.
+    let mut f = vec![0.0; m.n_dofs()];
+    for (b, body) in m.bodies.iter().enumerate() {
+        m.add_body_load(b, [0.0, 0.0, -body.mass * 9.81], [0.0; 3], &mut f);
+    }
+    let err = f
+        .iter()
+        .zip(m.gravity_load.iter())
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(err < 1e-9 * m.gravity_load.amax());
+    // Rigid heave from the helper equals the test's own construction.
+    let a = m.rigid_motion([0.0, 0.0, 1.0], [0.0; 3]);
+    let b = rigid_vector(&m, &spec, [0.0, 0.0, 1.0], [0.0; 3]);
+    assert_eq!(a, b.as_slice().to_vec());
+    // A uniform lateral frame acceleration loads the model with −M r_y a.
+    let ry = DVector::from_column_slice(&m.rigid_motion([0.0, 1.0, 0.0], [0.0; 3]));
+    let load = &m.mass * &ry * -2.0;
+    let total: f64 = ry.dot(&load);
+    let p = SmlParams::default();
+    let my = p.car_mass + 4.0 * p.bogie_mass + 16.0 * p.rocker_mass + 16.0 * p.guid_magnet_mass;
+    assert!((total + 2.0 * my).abs() < 1e-9 * my);
+}

@@ -318,6 +318,46 @@ impl MultibodyModel {
         [0, 1, 2].map(|axis| translation_row(&b.rows, r, axis).dot(u))
     }
 
+    /// Add a force `f` (x, y, z) and moment `m` (about x, y, z) acting at a body's
+    /// reference point to the generalised load vector `out` (Tᵀ [f; m]): the building
+    /// block for trajectory-frame inertial loads (−m a_frame, −J Ω̇ …).
+    pub fn add_body_load(&self, body: usize, f: [f64; 3], m: [f64; 3], out: &mut [f64]) {
+        let rows = &self.bodies[body].rows;
+        let w = [f[0], f[1], f[2], m[0], m[1], m[2]];
+        for (c, row) in rows.iter().enumerate() {
+            if w[c] != 0.0 {
+                for &(i, a) in &row.entries {
+                    out[i] += a * w[c];
+                }
+            }
+        }
+    }
+
+    /// DOF vector of a small rigid motion of the whole model: translation `tr` and
+    /// rotation `rot` about the origin; each body's own DOFs take the matching component
+    /// of the rigid motion at its reference point (M·rigid_motion(a) is the inertial load
+    /// of a uniform frame acceleration a).
+    pub fn rigid_motion(&self, tr: [f64; 3], rot: [f64; 3]) -> Vec<f64> {
+        let mut u = vec![0.0; self.n_dofs()];
+        for b in &self.bodies {
+            let r = b.position;
+            let disp = [
+                tr[1] + rot[2] * r[0] - rot[0] * r[2],
+                tr[2] + rot[0] * r[1] - rot[1] * r[0],
+            ];
+            for &(d, g) in &b.own {
+                u[g] = match d {
+                    Dof::Y => disp[0],
+                    Dof::Z => disp[1],
+                    Dof::Roll => rot[0],
+                    Dof::Pitch => rot[1],
+                    Dof::Yaw => rot[2],
+                };
+            }
+        }
+        u
+    }
+
     /// The 6-component motion (x, y, z, roll, pitch, yaw) of a body's reference point.
     pub fn body_motion(&self, body: usize, u: &[f64]) -> [f64; 6] {
         let rows = &self.bodies[body].rows;
