@@ -337,6 +337,13 @@ fn bad_specs_give_clear_errors() {
     let e = MultibodyModel::build(&spec(vec![body("a", 1.0, vec![Dof::Z], None)], vec![s]))
         .unwrap_err();
     assert!(matches!(e, TrainError::InvalidSpec(ref m) if m.contains("nobody")));
+    // A train of no cars.
+    let e = Train::build(
+        &sml_train(0, &SmlParams::default()),
+        &MagnetSystemSpec::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, TrainError::InvalidSpec(ref m) if m.contains("no degrees of freedom")));
     // A body held by nothing cannot be in static equilibrium.
     let e = Train::build(
         &spec(vec![body("a", 1.0, vec![Dof::Z], None)], vec![]),

@@ -179,7 +179,8 @@ pub fn pole_offsets(count: usize, pitch: f64) -> Vec<f64> {
         .collect()
 }
 
-/// A train of `cars` SML vehicles (cars ≥ 1) as one multibody description.
+/// A train of `cars` SML vehicles as one multibody description (0 cars gives an empty
+/// vehicle, which [`crate::train::Train::build`] rejects).
 pub fn sml_train(cars: usize, p: &SmlParams) -> VehicleSpec {
     let mut spec = VehicleSpec {
         name: format!("sml_x{cars}"),
@@ -302,6 +303,9 @@ fn add_rockers(spec: &mut VehicleSpec, p: &SmlParams, car: &str, frame: &str, xf
 
 fn add_magnet_chain(spec: &mut VehicleSpec, p: &SmlParams, frames: &[(String, f64)]) {
     let nf = frames.len();
+    if nf == 0 {
+        return; // no cars: an empty vehicle, rejected by the builder with a clear message
+    }
     let half = 0.5 * p.frame_pitch;
     let zc = p.v_b1;
     for (side, s, sname) in sides() {
