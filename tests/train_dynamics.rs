@@ -66,6 +66,68 @@ fn sml_vehicle_modes_are_stable_and_classified() {
     assert!(bounce.damping_ratio > 0.0 && bounce.damping_ratio < 0.2);
 }
 
+#[test]
+fn sml_control_modes_stability() {
+    use guideway::train::control::ControlMode;
+    use guideway::train::modes::stability;
+    let build = |mode| {
+        let sys = MagnetSystemSpec {
+            mode,
+            ..Default::default()
+        };
+        Train::build(&sml_train(1, &SmlParams::default()), &sys).unwrap()
+    };
+    assert!(stability(&build(ControlMode::PerPole)).unwrap().stable);
+    assert!(stability(&build(ControlMode::RigidMagnet)).unwrap().stable);
+    // The source's comparison model (one concentrated force per magnet) and the other
+    // laws are stable on the SML vehicle too.
+    use guideway::train::control::ControllerSpec;
+    use guideway::train::train::ForceModel;
+    let lqr = ControllerSpec::Lqr {
+        q: [1e8, 1e3, 1.0],
+        r: 1.0,
+        design_mass: None,
+    };
+    let cur = ControllerSpec::CurrentPd {
+        kp: 3000.0,
+        kd: 20.0,
+    };
+    for sys in [
+        MagnetSystemSpec {
+            force_model: ForceModel::Concentrated,
+            ..Default::default()
+        },
+        MagnetSystemSpec {
+            levitation: lqr.clone(),
+            guidance: lqr,
+            ..Default::default()
+        },
+        MagnetSystemSpec {
+            levitation: cur.clone(),
+            guidance: cur,
+            ..Default::default()
+        },
+    ] {
+        let t = Train::build(&sml_train(1, &SmlParams::default()), &sys).unwrap();
+        assert!(stability(&t).unwrap().stable, "{sys:?}");
+    }
+    // Mean-gap control leaves every magnet's pitch to the springs; in the SML chain all
+    // bogies and magnets can pitch together without straining a corbel spring (the middle
+    // magnet of a bogie turns with it, the magnets between bogies the other way, by
+    // (1.548 + l_bc)/(1.548 − l_bc)), so only the
+    // soft secondary suspension resists the magnets' negative pitch stiffness: divergence.
+    let t = build(ControlMode::PerMagnet);
+    let s = stability(&t).unwrap();
+    assert!(!s.stable && s.warning.is_some());
+    let a = analyse(&t).unwrap();
+    let worst = a
+        .modes
+        .iter()
+        .max_by(|x, y| x.re.partial_cmp(&y.re).unwrap())
+        .unwrap();
+    assert!(worst.im == 0.0 && worst.re > 0.0);
+}
+
 fn irregularity(side: Side, s: f64) -> (f64, f64) {
     // A few wavelengths between 0.5 and 60 m, independent on each side, 0.3 mm.
     let ph = if side == Side::Left { 0.0 } else { 1.3 };
@@ -223,4 +285,30 @@ fn a_closing_gap_is_a_typed_error_with_time_and_pole() {
         }
         e => panic!("expected GapClosed, got {e}"),
     }
+}
+
+#[test]
+fn a_shifted_rigid_guideway_shifts_the_train_rigidly() {
+    // Translation invariance: a guideway 0.1 mm higher and 0.1 mm to the left (both rails)
+    // carries the same loads, so the train settles 0.1 mm up and left with every gap back
+    // at h0 (the start has the coils' static flux over the shifted gaps).
+    let mut t = sml(1);
+    let (dy, dz) = (1e-4, 1e-4);
+    let opts = RigidRunOptions {
+        dt: 1e-3,
+        ..Default::default()
+    };
+    let mut run = RigidRun::new(&mut t, move |_s: Side, _x: f64| (dy, dz), opts).unwrap();
+    run.run(14_000, |_| {}).unwrap();
+    let car = run.train.body("car1").unwrap();
+    let m = run.train.model.body_motion(car, &run.train.state().u);
+    assert!((m[2] / dz - 1.0).abs() < 0.03, "car z {}", m[2]);
+    assert!((m[1] / dy - 1.0).abs() < 0.03, "car y {}", m[1]);
+    let gmax = run
+        .train
+        .bank
+        .gap
+        .iter()
+        .fold(0.0f64, |a, h| a.max((h - 0.010).abs()));
+    assert!(gmax < 0.03 * dz, "gap error {gmax}");
 }

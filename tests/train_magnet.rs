@@ -5,7 +5,7 @@ use guideway::train::error::TrainError;
 use guideway::train::lqr::care;
 use guideway::train::magnet::{ElectromagnetSpec, PoleLinearisation};
 use guideway::train::modes::{analyse, eigenvalues};
-use guideway::train::presets::{car_with_four_magnets, quarter_car, single_pole};
+use guideway::train::presets::{car_with_four_magnets, quarter_car, single_pole, FourMagnetCar};
 use guideway::train::rigid_run::{RigidRun, RigidRunOptions, Smooth};
 use guideway::train::train::{ForceModel, MagnetSystemSpec, Train};
 use nalgebra::{Complex, DMatrix};
@@ -315,7 +315,8 @@ fn concentrated_and_per_magnet_models_equal_identical_poles() {
 fn ten_dof_car_on_four_magnets_per_pole_and_per_magnet_control() {
     // Per-magnet control sees only the mean gap, so a magnet's own pitch is held by its two
     // corbel springs against the negative magnetic stiffness kh Σx² (static divergence):
-    // stable only if 2 k c² > kh Σx². Per-pole control holds the pitch by itself.
+    // stable only if 2 k c² > kh Σx². Per-pole and rigid-magnet (mean + slope) control
+    // hold the pitch by themselves.
     let (mc, mm, c) = (20000.0, 603.0, 1.3);
     let f_pole = (mc + 4.0 * mm) * G / 48.0;
     let kh = 2.0 * f_pole / 0.010;
@@ -325,8 +326,18 @@ fn ten_dof_car_on_four_magnets_per_pole_and_per_magnet_control() {
         .sum();
     let k_crit = kh * sum_x2 / (2.0 * c * c);
     for (k, per_magnet_stable) in [(0.6 * k_crit, false), (5.0 * k_crit, true)] {
-        let v = car_with_four_magnets(mc, 5e5, mm, 434.0, k, 5e3, 3.096, c);
-        for mode in [ControlMode::PerPole, ControlMode::PerMagnet] {
+        let v = car_with_four_magnets(&FourMagnetCar {
+            car_mass: mc,
+            magnet_mass: mm,
+            stiffness: k,
+            corbel: c,
+            ..Default::default()
+        });
+        for mode in [
+            ControlMode::PerPole,
+            ControlMode::PerMagnet,
+            ControlMode::RigidMagnet,
+        ] {
             let t = Train::build(
                 &v,
                 &MagnetSystemSpec {
@@ -339,7 +350,7 @@ fn ten_dof_car_on_four_magnets_per_pole_and_per_magnet_control() {
             let total: f64 = t.bank.f0.iter().sum();
             assert!((total - (mc + 4.0 * mm) * G).abs() < 1e-6 * total);
             let a = analyse(&t).unwrap();
-            let expect = mode == ControlMode::PerPole || per_magnet_stable;
+            let expect = mode != ControlMode::PerMagnet || per_magnet_stable;
             assert_eq!(
                 a.stability.stable, expect,
                 "k = {k:e}, {mode:?}: {:?}",

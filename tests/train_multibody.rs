@@ -337,6 +337,13 @@ fn bad_specs_give_clear_errors() {
     let e = MultibodyModel::build(&spec(vec![body("a", 1.0, vec![Dof::Z], None)], vec![s]))
         .unwrap_err();
     assert!(matches!(e, TrainError::InvalidSpec(ref m) if m.contains("nobody")));
+    // A train of no cars.
+    let e = Train::build(
+        &sml_train(0, &SmlParams::default()),
+        &MagnetSystemSpec::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, TrainError::InvalidSpec(ref m) if m.contains("no degrees of freedom")));
     // A body held by nothing cannot be in static equilibrium.
     let e = Train::build(
         &spec(vec![body("a", 1.0, vec![Dof::Z], None)], vec![]),
@@ -344,4 +351,64 @@ fn bad_specs_give_clear_errors() {
     )
     .unwrap_err();
     assert!(matches!(e, TrainError::NotSupported(_)));
+}
+
+#[test]
+fn skyline_solve_matches_dense_cholesky() {
+    use guideway::train::multibody::skyline::Skyline;
+    use rand::RngExt;
+    use rand::SeedableRng;
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+    let n = 60;
+    // Sparse SPD: random sparse B, A = Bᵀ B + I, with a random symmetric pattern.
+    let mut b = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for i in 0..n {
+        for _ in 0..3 {
+            let j = rng.random_range(0..n);
+            b[(i, j)] = rng.random_range(-1.0..1.0);
+        }
+    }
+    let a = b.transpose() * &b + nalgebra::DMatrix::<f64>::identity(n, n);
+    let x: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+    let rhs = &a * DVector::from_column_slice(&x);
+    let mut sol = rhs.as_slice().to_vec();
+    let mut sky = Skyline::factor(&a).unwrap();
+    sky.solve_in_place(&mut sol);
+    let err = sol
+        .iter()
+        .zip(&x)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(err < 1e-10, "skyline error {err}");
+    // Not positive definite: a typed error, not a panic.
+    let bad = -a;
+    assert!(Skyline::factor(&bad).is_err());
+}
+
+#[test]
+fn body_loads_and_rigid_motion_helpers() {
+    let spec = sml_train(1, &SmlParams::default());
+    let m = MultibodyModel::build(&spec).unwrap();
+    // Gravity = Σ Tᵀ (0, 0, −m g) over the bodies.
+    let mut f = vec![0.0; m.n_dofs()];
+    for (b, body) in m.bodies.iter().enumerate() {
+        m.add_body_load(b, [0.0, 0.0, -body.mass * 9.81], [0.0; 3], &mut f);
+    }
+    let err = f
+        .iter()
+        .zip(m.gravity_load.iter())
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(err < 1e-9 * m.gravity_load.amax());
+    // Rigid heave from the helper equals the test's own construction.
+    let a = m.rigid_motion([0.0, 0.0, 1.0], [0.0; 3]);
+    let b = rigid_vector(&m, &spec, [0.0, 0.0, 1.0], [0.0; 3]);
+    assert_eq!(a, b.as_slice().to_vec());
+    // A uniform lateral frame acceleration loads the model with −M r_y a.
+    let ry = DVector::from_column_slice(&m.rigid_motion([0.0, 1.0, 0.0], [0.0; 3]));
+    let load = &m.mass * &ry * -2.0;
+    let total: f64 = ry.dot(&load);
+    let p = SmlParams::default();
+    let my = p.car_mass + 4.0 * p.bogie_mass + 16.0 * p.rocker_mass + 16.0 * p.guid_magnet_mass;
+    assert!((total + 2.0 * my).abs() < 1e-9 * my);
 }

@@ -111,10 +111,11 @@ impl MultibodyModel {
         if self.index.contains_key(&b.name) {
             return Err(bad("the name is used twice"));
         }
-        if !(b.mass.is_finite() && b.mass >= 0.0)
-            || !finite3(b.inertia)
-            || b.inertia.iter().any(|&j| j < 0.0)
-        {
+        let valid = b.mass.is_finite()
+            && b.mass >= 0.0
+            && finite3(b.inertia)
+            && b.inertia.iter().all(|&j| j >= 0.0);
+        if !valid {
             return Err(bad("mass and inertia must be finite and non-negative"));
         }
         if !finite3(b.position) {
@@ -141,9 +142,7 @@ impl MultibodyModel {
             rows[0] = translation_row(mrows, r, 0);
             rows[1] = translation_row(mrows, r, 1);
             rows[2] = translation_row(mrows, r, 2);
-            for c in 3..COMPONENTS {
-                rows[c] = mrows[c].clone();
-            }
+            rows[3..COMPONENTS].clone_from_slice(&mrows[3..COMPONENTS]);
         }
         let mut own = Vec::new();
         for d in &b.dofs {
@@ -317,6 +316,46 @@ impl MultibodyModel {
         let b = &self.bodies[body];
         let r = sub(at, b.position);
         [0, 1, 2].map(|axis| translation_row(&b.rows, r, axis).dot(u))
+    }
+
+    /// Add a force `f` (x, y, z) and moment `m` (about x, y, z) acting at a body's
+    /// reference point to the generalised load vector `out` (Tᵀ [f; m]): the building
+    /// block for trajectory-frame inertial loads (−m a_frame, −J Ω̇ …).
+    pub fn add_body_load(&self, body: usize, f: [f64; 3], m: [f64; 3], out: &mut [f64]) {
+        let rows = &self.bodies[body].rows;
+        let w = [f[0], f[1], f[2], m[0], m[1], m[2]];
+        for (c, row) in rows.iter().enumerate() {
+            if w[c] != 0.0 {
+                for &(i, a) in &row.entries {
+                    out[i] += a * w[c];
+                }
+            }
+        }
+    }
+
+    /// DOF vector of a small rigid motion of the whole model: translation `tr` and
+    /// rotation `rot` about the origin; each body's own DOFs take the matching component
+    /// of the rigid motion at its reference point (M·rigid_motion(a) is the inertial load
+    /// of a uniform frame acceleration a).
+    pub fn rigid_motion(&self, tr: [f64; 3], rot: [f64; 3]) -> Vec<f64> {
+        let mut u = vec![0.0; self.n_dofs()];
+        for b in &self.bodies {
+            let r = b.position;
+            let disp = [
+                tr[1] + rot[2] * r[0] - rot[0] * r[2],
+                tr[2] + rot[0] * r[1] - rot[1] * r[0],
+            ];
+            for &(d, g) in &b.own {
+                u[g] = match d {
+                    Dof::Y => disp[0],
+                    Dof::Z => disp[1],
+                    Dof::Roll => rot[0],
+                    Dof::Pitch => rot[1],
+                    Dof::Yaw => rot[2],
+                };
+            }
+        }
+        u
     }
 
     /// The 6-component motion (x, y, z, roll, pitch, yaw) of a body's reference point.
