@@ -241,9 +241,13 @@ impl Simulation {
                 v.trial(&self.loads)?;
             }
             self.rail_inputs(true);
-            self.train
-                .trial_gaps(&self.rail, &self.rate, &mut self.gaps, &mut self.rates);
-            let f = self.train.update_poles(dt, &self.gaps, &self.rates);
+            let f = self.train.evaluate_poles(
+                dt,
+                &self.rail,
+                &self.rate,
+                &mut self.gaps,
+                &mut self.rates,
+            )?;
             self.forces.copy_from_slice(f);
             if self.gaps.iter().any(|g| !g.is_finite()) {
                 return Err(SimError::Diverged { time: t1 });
