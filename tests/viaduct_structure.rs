@@ -335,3 +335,50 @@ fn bad_input_gets_clear_errors() {
         guideway::viaduct::newmark_direct::DirectNewmark::new(v, StepOptions::new(-1.0)).is_err()
     );
 }
+
+#[test]
+fn spec_round_trips_and_masses_add_up() {
+    // serde round trip (text-stable: serde_json without `float_roundtrip` may change the
+    // last ulp of a float, so compare the re-serialised text); the summary mass equals girder 12.6 t/m + two rails of 1.75 kN/m
+    // weight + piers (ρ·A·h) to 1e-9.
+    let spec = ViaductSpec::sml(2);
+    let json = serde_json::to_string(&spec).unwrap();
+    let back: ViaductSpec = serde_json::from_str(&json).unwrap();
+    let again: serde_json::Value =
+        serde_json::from_str(&serde_json::to_string(&back).unwrap()).unwrap();
+    assert!(
+        same_json(&serde_json::from_str(&json).unwrap(), &again),
+        "{json}"
+    );
+    let v = Viaduct::build(&spec, &straight(2)).unwrap();
+    let s = v.summary();
+    let rail = 2.0 * 1750.0 / 9.81 * 2.0 * L;
+    let girder = 12_600.0 * 2.0 * L;
+    let piers = 3.0 * 2551.0 * 1.8 * 1.8 * 10.0;
+    let total = rail + girder + piers;
+    assert!(
+        (s.mass - total).abs() < 1e-9 * total,
+        "{} vs {total}",
+        s.mass
+    );
+    assert_eq!(s.springs, 2 * 2 * 5); // 2 girders × 2 ends × (2 vertical + 2 lateral) + 2 × 2 longitudinal
+    assert_eq!(s.rail_elements, 2 * 2 * 8 * 8);
+}
+
+/// Equal JSON trees, numbers to 1e-15 relative.
+fn same_json(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+    use serde_json::Value::*;
+    match (a, b) {
+        (Number(x), Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            (x - y).abs() <= 1e-15 * x.abs().max(y.abs())
+        }
+        (Object(x), Object(y)) => {
+            x.len() == y.len()
+                && x.iter()
+                    .all(|(k, v)| y.get(k).is_some_and(|w| same_json(v, w)))
+        }
+        (Array(x), Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(v, w)| same_json(v, w)),
+        _ => a == b,
+    }
+}

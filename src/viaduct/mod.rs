@@ -1,8 +1,48 @@
 //! Viaduct subsystem: finite-element girders, rail units on brackets, bearings and piers
-//! laid along a track [`Alignment`](crate::track::Alignment); modal analysis; and the
+//! laid along a track [`Alignment`](crate::track::Alignment); modal analysis; and the two
 //! time steppers the coupled solver drives.
 //!
-//! (API summary: see the end of this comment; filled in below.)
+//! Conventions: SI units; global X along the initial tangent, Y left, Z up. Girder and
+//! rail DOFs are expressed in the track frame at their arc length (columns of
+//! `Alignment::rotation(s)`: tangent, lateral-left, normal), pier DOFs in global axes.
+//! Displacements are positive up / left, so a loaded girder shows a negative `uz`.
+//! Spans, piers and rail units are numbered from 1; nodes and modes from 0.
+//!
+//! # Building
+//! - [`ViaductSpec`] (plain serde data): `spans`, `span_length` (SML 24.768 m), `start`
+//!   (arc of the first support), [`GirderSpec`] (`Sml` = calibrated 12.6 t/m, EI 7.1e10 N·m²;
+//!   `SmlLight` = 7 t/m with the same f1; or a user [`BeamSection`]), [`Continuity`],
+//!   `girder_elements`, `axis_depth`, `bearing_drop`, [`RailSpec`] (`None` or
+//!   [`RailUnits`]: 3.096 m units, 4 brackets, separate beams), [`BearingSpec`] (`Rigid` or
+//!   [`ElasticBearings`]: 4 spring-dampers per girder end), [`PierSpec`], [`DampingSpec`]
+//!   (Rayleigh from ζ, f1, f2 with ω in rad/s, or explicit α, β; `sml_printed()` is the
+//!   source's Hz-as-rad/s pair), [`MassKind`]. Presets: `ViaductSpec::sml(spans)`,
+//!   `ViaductSpec::simply_supported(spans, length, girder)`.
+//! - `Viaduct::build(&spec, &dyn Alignment) -> Result<Viaduct, ViaductError>`: nodes,
+//!   [`frame_element::FrameElement`]s (Timoshenko, [`timoshenko`]), [`spring::SpringDamper`]s,
+//!   sparse `k`, `m`, `c` ([`sparse::SymCsc`], reduced DOFs after supports and rigid ties,
+//!   see [`dofs`]), `weight` (self-weight loads), and the rail lines ([`rail_map`]).
+//! - Finding points: `girder_midspan(span)`, `pier_top(pier)` (node ids),
+//!   `locate(side, s) -> Option<RailPoint>`, `probe_rows(&Probe)` ([`probe`]),
+//!   `rail_value(side, point, &x)`, `add_loads(&[RailLoad], &mut f)`,
+//!   `static_response(&[RailLoad], self_weight)`, `summary()`.
+//!
+//! # Modes
+//! `viaduct.modes(ModeTarget::Count(n) | ModeTarget::Below(f_hz)) -> Result<Modes, _>`
+//! ([`modal`]): dense Cholesky reduction for small models, block shift-invert Krylov with
+//! full reorthogonalisation otherwise; every mode's residual is checked. [`modal::Modes`]
+//! gives `frequency(i)`, `shape(i)` (mass-normalised), `girder_shape(&v, i, span)` and
+//! `rail_shape(&v, i, side, &s)` for plots.
+//!
+//! # Time stepping
+//! The [`stepper::Stepper`] trait: `trial(&loads)` (end-of-step state, repeatable with
+//! updated loads), `rail_state(side, s)` / `rail_states(&points, &mut out)` (track-frame
+//! [y, z] displacement and velocity under the poles), `commit()`, `set_static(&loads)`,
+//! `probe(&ProbeRows) -> ProbeState` (disp/vel/acc, 6 components). Implementations:
+//! [`newmark_direct::DirectNewmark`] (full sparse system, K_eff factored once) and
+//! [`modal_stepper::ModalStepper`] (modes to a cut-off + optional static correction).
+//! Both are Newmark average acceleration. Loads are [`RailLoad`] `{ side, s, fy, fz }` in
+//! the track frame on the rail; a load off the modelled spans meets a rigid rail.
 
 pub mod builder;
 pub mod damping;
@@ -24,11 +64,16 @@ pub mod timoshenko;
 
 pub use damping::DampingSpec;
 pub use error::ViaductError;
+pub use modal::{ModeTarget, Modes};
+pub use modal_stepper::{ModalOptions, ModalStepper};
+pub use newmark_direct::DirectNewmark;
+pub use probe::{Probe, ProbeRows, ProbeState};
 pub use rail_map::{RailLoad, RailPoint, RailState};
 pub use section::BeamSection;
 pub use spec::{
     BearingSpec, Continuity, ElasticBearings, GirderSpec, PierSpec, RailSpec, RailUnits,
     ViaductSpec,
 };
-pub use structure::Viaduct;
+pub use stepper::{StepOptions, Stepper};
+pub use structure::{Viaduct, ViaductSummary};
 pub use timoshenko::MassKind;

@@ -338,7 +338,7 @@ impl Basis {
             }
         }
         let mut mw = DVector::zeros(n);
-        for j in 0..w.ncols() {
+        for (j, &norm0) in norms0.iter().enumerate() {
             if self.dim >= self.q.ncols() {
                 break;
             }
@@ -351,7 +351,7 @@ impl Basis {
             }
             m.mul_vec(v.as_slice(), mw.as_mut_slice());
             let norm = v.dot(&mw).max(0.0).sqrt();
-            if !(norm > 1e-10 * norms0[j]) || norms0[j] == 0.0 {
+            if norm0 == 0.0 || norm.is_nan() || norm <= 1e-10 * norm0 {
                 continue; // deflated: already in the basis
             }
             v /= norm;
@@ -421,8 +421,8 @@ impl Basis {
         let mx = gemm_nn(&self.mq.as_slice()[..n * d], y.as_slice(), n, take);
         let mut omega = Vec::with_capacity(take);
         let mut res = Vec::with_capacity(take);
-        for c in 0..take {
-            let lam = eig.eigenvalues[order[c]];
+        for (c, &oc) in order.iter().take(take).enumerate() {
+            let lam = eig.eigenvalues[oc];
             let r = (kx.column(c) - mx.column(c) * lam).norm()
                 / kx.column(c).norm().max(f64::MIN_POSITIVE);
             if r > TOLERANCE && !full {

@@ -117,9 +117,9 @@ impl Stepper for DirectNewmark {
         self.factor.solve_in_place(&mut rhs);
         let c = &self.committed;
         let t = &mut self.trial;
-        for i in 0..rhs.len() {
-            let (v1, a1) = self.nm.update(c.u[i], c.v[i], c.a[i], rhs[i]);
-            t.u[i] = rhs[i];
+        for (i, &u1) in rhs.iter().enumerate() {
+            let (v1, a1) = self.nm.update(c.u[i], c.v[i], c.a[i], u1);
+            t.u[i] = u1;
             t.v[i] = v1;
             t.a[i] = a1;
         }

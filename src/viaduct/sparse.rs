@@ -84,8 +84,7 @@ impl SymCsc {
     /// y = A x.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
-        for c in 0..self.n {
-            let xc = x[c];
+        for (c, &xc) in x.iter().enumerate().take(self.n) {
             if xc == 0.0 {
                 continue;
             }
@@ -98,9 +97,9 @@ impl SymCsc {
     /// x·(A x) without allocating twice.
     pub fn quad(&self, x: &[f64], y: &[f64]) -> f64 {
         let mut s = 0.0;
-        for c in 0..self.n {
+        for (c, &yc) in y.iter().enumerate().take(self.n) {
             for k in self.col_ptr[c]..self.col_ptr[c + 1] {
-                s += x[self.rows[k]] * self.vals[k] * y[c];
+                s += x[self.rows[k]] * self.vals[k] * yc;
             }
         }
         s

@@ -130,3 +130,43 @@ fn checked(index: usize, count: usize, what: &'static str) -> Result<usize, Viad
         Err(ViaductError::NoSuchPoint { what, index, count })
     }
 }
+
+/// Counts and masses of a built viaduct (for `show`-style output).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ViaductSummary {
+    pub nodes: usize,
+    pub dofs: usize,
+    pub girder_elements: usize,
+    pub rail_elements: usize,
+    pub pier_elements: usize,
+    pub springs: usize,
+    /// Mass of the girders, rails and piers, kg.
+    pub mass: f64,
+    /// Rayleigh α (1/s) and β (s).
+    pub alpha: f64,
+    pub beta: f64,
+}
+
+impl Viaduct {
+    /// Counts and masses.
+    pub fn summary(&self) -> ViaductSummary {
+        use super::frame_element::Member;
+        let count =
+            |f: &dyn Fn(&Member) -> bool| self.elements.iter().filter(|e| f(&e.member)).count();
+        ViaductSummary {
+            nodes: self.dofs.nodes.len(),
+            dofs: self.n_dofs(),
+            girder_elements: count(&|m| matches!(m, Member::Girder { .. })),
+            rail_elements: count(&|m| matches!(m, Member::Rail { .. })),
+            pier_elements: count(&|m| matches!(m, Member::Pier { .. })),
+            springs: self.springs.len(),
+            mass: self
+                .elements
+                .iter()
+                .map(|e| e.section.mass_per_length() * e.length)
+                .sum(),
+            alpha: self.alpha,
+            beta: self.beta,
+        }
+    }
+}
