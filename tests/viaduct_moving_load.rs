@@ -26,7 +26,12 @@ fn eb_section() -> BeamSection {
 }
 
 fn eb_beam(spans: usize) -> Arc<Viaduct> {
+    eb_beam_mesh(spans, 16)
+}
+
+fn eb_beam_mesh(spans: usize, elements: usize) -> Arc<Viaduct> {
     let mut spec = ViaductSpec::simply_supported(spans, L, GirderSpec::Section(eb_section()));
+    spec.girder_elements = elements;
     spec.damping = DampingSpec::None;
     let route = StraightAlignment {
         length: spans as f64 * L,
@@ -256,5 +261,24 @@ fn time_step_halving_converges() {
     let (a, b, c) = (peak(4e-3), peak(2e-3), peak(1e-3));
     eprintln!("dt peaks {a} {b} {c}");
     assert!((b - c).abs() < 0.005 * c, "{a} {b} {c}");
+    assert!((b - c).abs() <= (a - b).abs() + 1e-12, "{a} {b} {c}");
+}
+
+#[test]
+fn mesh_refinement_converges() {
+    // Peak midspan deflection at α = 0.3 with 4, 8, 16 girder elements: the change from 8
+    // to 16 is below 0.2 % and smaller than from 4 to 8.
+    let speed = 0.3 * 2.0 * (omega1() / (2.0 * PI)) * L;
+    let t_end = L / speed + 0.3;
+    let peak = |n: usize| {
+        let v = eb_beam_mesh(1, n);
+        let mut st = modal(&v, 1e-3, 400.0, true);
+        run(&mut st, &v, speed, 0.0, 1, t_end)
+            .iter()
+            .map(|h| h.1.abs())
+            .fold(0.0, f64::max)
+    };
+    let (a, b, c) = (peak(4), peak(8), peak(16));
+    assert!((b - c).abs() < 0.002 * c, "{a} {b} {c}");
     assert!((b - c).abs() <= (a - b).abs() + 1e-12, "{a} {b} {c}");
 }

@@ -253,6 +253,7 @@ impl Build<'_> {
                     direction,
                     k,
                     c,
+                    rotational: false,
                 })
             };
             add(up, b.kv, b.cv);

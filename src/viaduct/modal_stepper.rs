@@ -215,9 +215,8 @@ impl ModalStepper {
             rows.rows[d]
                 .iter()
                 .map(|&(i, w)| {
-                    w * (0..q.len())
-                        .map(|m| self.modes.shapes[m * self.modes.n + i] * q[m])
-                        .sum::<f64>()
+                    let nm = q.len();
+                    w * dot2(&self.phi_t[i * nm..(i + 1) * nm], q, q).0
                 })
                 .sum()
         })
