@@ -6,6 +6,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use guideway::track::{Side, StraightAlignment};
 use guideway::viaduct::modal::ModeTarget;
 use guideway::viaduct::modal_stepper::{ModalOptions, ModalStepper};
+use guideway::viaduct::newmark_direct::DirectNewmark;
 use guideway::viaduct::stepper::{StepOptions, Stepper};
 use guideway::viaduct::*;
 use std::hint::black_box;
@@ -59,13 +60,12 @@ fn modal_step(c: &mut Criterion) {
         static_correction: false,
     };
     let mut st = ModalStepper::with_modes(v.clone(), modes, opts).unwrap();
-    let mut front = 200.0;
-    let mut loads = poles(front);
+    let mut loads = poles(200.0);
     let mut points: Vec<(Side, f64)> = loads.iter().map(|l| (l.side, l.s)).collect();
     let mut states = Vec::with_capacity(1000);
     c.bench_function("modal_step_1000_poles_100_modes", |b| {
         b.iter(|| {
-            front += 0.012; // 430 km/h × 1e-4 s
+            // 430 km/h × 1e-4 s
             for (l, p) in loads.iter_mut().zip(points.iter_mut()) {
                 l.s += 0.012;
                 p.1 += 0.012;
@@ -78,5 +78,28 @@ fn modal_step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, assembly_and_modes, modal_step);
+fn direct_step(c: &mut Criterion) {
+    let v = Arc::new(Viaduct::build(&ViaductSpec::sml(17), &route()).unwrap());
+    let mut st = DirectNewmark::new(v, StepOptions::new(1e-4)).unwrap();
+    let mut loads = poles(200.0);
+    let mut points: Vec<(Side, f64)> = loads.iter().map(|l| (l.side, l.s)).collect();
+    let mut states = Vec::with_capacity(1000);
+    let mut g = c.benchmark_group("viaduct");
+    g.sample_size(20);
+    g.bench_function("direct_step_1000_poles_17_spans", |b| {
+        b.iter(|| {
+            for (l, p) in loads.iter_mut().zip(points.iter_mut()) {
+                l.s += 0.012;
+                p.1 += 0.012;
+            }
+            st.trial(&loads).unwrap();
+            st.rail_states(&points, &mut states);
+            st.commit();
+            black_box(&states);
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, assembly_and_modes, modal_step, direct_step);
 criterion_main!(benches);
