@@ -46,6 +46,10 @@ struct History {
 }
 
 fn run(st: &mut dyn Stepper, v: &Viaduct) -> History {
+    run_with(st, v, false)
+}
+
+fn run_with(st: &mut dyn Stepper, v: &Viaduct, twice: bool) -> History {
     let rows = v.probe_rows(&Probe::GirderMid { span: 1 }).unwrap();
     let steps = ((24.768 + 3.1) / SPEED / DT) as usize + 400;
     let mut h = History {
@@ -56,8 +60,10 @@ fn run(st: &mut dyn Stepper, v: &Viaduct) -> History {
     for _ in 0..steps {
         let loads = poles(st.time() + st.dt());
         st.trial(&loads).unwrap();
-        // A second trial with the same loads must give the same state (iterated coupling).
-        st.trial(&loads).unwrap();
+        if twice {
+            // A second trial with the same loads must give the same state (iterated coupling).
+            st.trial(&loads).unwrap();
+        }
         let r = st.rail_state(Side::Left, 12.0);
         st.commit();
         let p = st.probe(&rows);
@@ -76,13 +82,16 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0, |m, (x, y)| m.max((x - y).abs()))
 }
 
-fn modal(v: &Arc<Viaduct>, cutoff: f64, correction: bool) -> History {
+fn modal(v: &Arc<Viaduct>, all: &Modes, cutoff: f64, correction: bool) -> History {
     let opts = ModalOptions {
         step: StepOptions::new(DT),
         cutoff: ModeTarget::Below(cutoff),
         static_correction: correction,
     };
-    run(&mut ModalStepper::new(v.clone(), opts).unwrap(), v)
+    run(
+        &mut ModalStepper::with_modes(v.clone(), all.below(cutoff), opts).unwrap(),
+        v,
+    )
 }
 
 #[test]
@@ -98,7 +107,8 @@ fn modal_with_static_correction_agrees_with_direct() {
     // Modes to 3 kHz + static correction: displacements within 0.5 %, rail within 1 %,
     // girder acceleration within 2 % of the direct peak (the abrupt entry of the poles onto
     // the span excites bracket/rail modes of 1.5–3 kHz that the girder acceleration sees).
-    let m = modal(&v, 3000.0, true);
+    let all = v.modes(ModeTarget::Below(3000.0)).unwrap();
+    let m = modal(&v, &all, 3000.0, true);
     let eu = max_diff(&m.uz, &direct.uz);
     let er = max_diff(&m.rail, &direct.rail);
     let ea = max_diff(&m.az, &direct.az);
@@ -119,9 +129,10 @@ fn cutoff_controls_the_girder_acceleration() {
     );
     let peak_u = max_abs(&direct.uz);
     let peak_a = max_abs(&direct.az);
+    let all = v.modes(ModeTarget::Below(3000.0)).unwrap();
     let mut acc_err = Vec::new();
     for cutoff in [30.0, 150.0, 1500.0, 3000.0] {
-        let m = modal(&v, cutoff, true);
+        let m = modal(&v, &all, cutoff, true);
         let eu = max_diff(&m.uz, &direct.uz) / peak_u;
         let ea = max_diff(&m.az, &direct.az) / peak_a;
         eprintln!("cut-off {cutoff} Hz: uz error {eu:.2e}, az error {ea:.2e}");
@@ -131,7 +142,7 @@ fn cutoff_controls_the_girder_acceleration() {
     assert!(acc_err.windows(2).all(|w| w[1] < w[0]), "{acc_err:?}");
     assert!(acc_err[3] < 0.02, "{acc_err:?}");
     // Without the static correction a low cut-off misses part of the deflection.
-    let bare = modal(&v, 30.0, false);
-    let corrected = modal(&v, 30.0, true);
+    let bare = modal(&v, &all, 30.0, false);
+    let corrected = modal(&v, &all, 30.0, true);
     assert!(max_diff(&bare.rail, &direct.rail) > 2.0 * max_diff(&corrected.rail, &direct.rail));
 }

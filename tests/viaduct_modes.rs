@@ -172,6 +172,12 @@ fn krylov_matches_dense_and_residuals_are_small() {
         let phi = kry.shape(i);
         assert!((v.m.quad(phi, phi) - 1.0).abs() < 1e-8);
     }
+    // The Sturm count (negative pivots of LDLᵀ of K − λM) equals the dense count at shifts
+    // placed between modes.
+    for i in [0, 5, 17, 29] {
+        let lam = 0.5 * (dense.omega[i].powi(2) + dense.omega[i + 1].powi(2));
+        assert_eq!(sturm::eigenvalues_below(&v.k, &v.m, lam).unwrap(), i + 1);
+    }
     // Cut-off by frequency returns exactly the modes below it.
     let below = v.modes(ModeTarget::Below(40.0)).unwrap();
     let count = dense

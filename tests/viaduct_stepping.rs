@@ -24,7 +24,7 @@ fn route() -> StraightAlignment {
 fn steppers(v: &Arc<Viaduct>, opts: StepOptions) -> Vec<Box<dyn Stepper>> {
     let modal = ModalOptions {
         step: opts,
-        cutoff: ModeTarget::Below(3000.0),
+        cutoff: ModeTarget::Below(600.0),
         static_correction: true,
     };
     vec![

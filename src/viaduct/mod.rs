@@ -60,6 +60,7 @@ pub mod spec;
 pub mod spring;
 pub mod stepper;
 pub mod structure;
+pub mod sturm;
 pub mod timoshenko;
 
 pub use damping::DampingSpec;

@@ -5,7 +5,9 @@
 //! method — M-orthonormal basis of span{(K − σM)⁻¹ M}ʲ Q₀ with full reorthogonalisation,
 //! then Rayleigh–Ritz on (K, M). The block (spans + 3 vectors, up to 24) resolves the
 //! clusters of nearly equal span modes that a single-vector Lanczos finds too slowly.
-//! Every returned mode has its true residual ‖K x − λ M x‖ / ‖K x‖ checked.
+//! Every returned mode has its true residual ‖K x − λ M x‖ / ‖K x‖ checked, and a Sturm
+//! count (LDLᵀ inertia of K − λM just below the highest mode, [`super::sturm`]) proves that
+//! none was skipped; if one was, the Krylov space keeps growing.
 
 use super::error::ViaductError;
 use super::sparse::SymCsc;
@@ -46,6 +48,11 @@ impl Modes {
 
     pub fn is_empty(&self) -> bool {
         self.omega.is_empty()
+    }
+
+    /// The modes up to `f_hz` (for cut-off studies without recomputing).
+    pub fn below(&self, f_hz: f64) -> Modes {
+        select(self.clone(), ModeTarget::Below(f_hz))
     }
 
     /// Frequency of mode `i` (0-based), Hz.
@@ -253,7 +260,9 @@ fn krylov_modes(
         if dim >= next_check || full || dim >= cap {
             next_check = dim + b.max(dim / 4);
             if let Some(modes) = basis.ritz(target, wanted, full)? {
-                return Ok(modes);
+                if full || none_missing(k, m, &modes)? {
+                    return Ok(modes);
+                }
             }
             if dim >= cap {
                 if cap >= n || full {
@@ -272,6 +281,21 @@ fn krylov_modes(
         let mut next = basis.mq.columns(last.0, last.1).into_owned();
         factor.solve_many_in_place(next.as_mut_slice(), last.1);
         w = next;
+    }
+}
+
+/// Sturm check: no eigenvalue below the highest mode found (less a 1e-6 margin, so a
+/// cluster cut at the top does not count) was skipped.
+fn none_missing(k: &SymCsc, m: &SymCsc, modes: &Modes) -> Result<bool, ViaductError> {
+    let Some(top) = modes.omega.last() else {
+        return Ok(true);
+    };
+    let shift = top * top * (1.0 - 1e-6);
+    let found = modes.omega.iter().filter(|w| **w * **w < shift).count();
+    match super::sturm::eigenvalues_below(k, m, shift) {
+        Ok(count) => Ok(count <= found),
+        // A pivot exactly zero means the shift hit an eigenvalue: no evidence either way.
+        Err(_) => Ok(true),
     }
 }
 
