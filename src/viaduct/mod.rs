@@ -30,9 +30,10 @@
 //! # Modes
 //! `viaduct.modes(ModeTarget::Count(n) | ModeTarget::Below(f_hz)) -> Result<Modes, _>`
 //! ([`modal`]): dense Cholesky reduction for small models, block shift-invert Krylov with
-//! full reorthogonalisation otherwise; every mode's residual is checked. [`modal::Modes`]
-//! gives `frequency(i)`, `shape(i)` (mass-normalised), `girder_shape(&v, i, span)` and
-//! `rail_shape(&v, i, side, &s)` for plots.
+//! full reorthogonalisation otherwise; every mode's residual is checked and a Sturm count
+//! ([`sturm::eigenvalues_below`]) proves none was skipped. [`modal::Modes`] gives
+//! `frequency(i)`, `shape(i)` (mass-normalised), `below(f)` (cut-off studies),
+//! `girder_shape(&v, i, span)` and `rail_shape(&v, i, side, &s)` for plots.
 //!
 //! # Time stepping
 //! The [`stepper::Stepper`] trait: `trial(&loads)` (end-of-step state, repeatable with
@@ -43,6 +44,13 @@
 //! [`modal_stepper::ModalStepper`] (modes to a cut-off + optional static correction).
 //! Both are Newmark average acceleration. Loads are [`RailLoad`] `{ side, s, fy, fz }` in
 //! the track frame on the rail; a load off the modelled spans meets a rigid rail.
+//!
+//! Modelling choices (see the item docs): the girder axis lies `axis_depth` under the track
+//! centreline; rail units are tied rigidly at their brackets (longitudinally only at the
+//! first bracket, so they do not act as a composite flange); an elastic bearing is 2
+//! vertical + 2 lateral spring-dampers at ±spacing/2 under each girder end, plus
+//! longitudinal springs at the fixed end; modal damping = Rayleigh + diagonal of the
+//! bearing dashpots.
 
 pub mod builder;
 pub mod damping;
