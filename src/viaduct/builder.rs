@@ -346,7 +346,8 @@ impl Build<'_> {
             RailSpec::Units(_) => (0.0, 0.0),
         };
         let all = local_dof_rows(&self.map, e);
-        let rows = std::array::from_fn(|k| all[ROW_DOFS[k]].clone());
+        let rows: [Vec<(usize, f64)>; 10] = std::array::from_fn(|k| all[ROW_DOFS[k]].clone());
+        let (row_start, entries) = Carrier::pack_rows(&rows);
         Carrier {
             s0,
             s1,
@@ -357,7 +358,8 @@ impl Build<'_> {
             ey,
             ez,
             to_local: [[e2.dot(&ly), e2.dot(&nz)], [e3.dot(&ly), e3.dot(&nz)]],
-            rows,
+            row_start,
+            entries,
         }
     }
 
@@ -392,11 +394,13 @@ impl Build<'_> {
         let (k, m, c_springs) = (kb.build(n), mb.build(n), cb.build(n));
         let (alpha, beta) = self.spec.damping.coefficients()?;
         let c = SymCsc::combine(&[(&m, alpha), (&k, beta), (&c_springs, 1.0)]);
-        let rails = [Side::Left, Side::Right].map(|side| RailLine {
-            carriers: self.carrier_elements[side_index(side)]
-                .iter()
-                .map(|&(idx, s0, s1)| self.carrier(side, idx, s0, s1))
-                .collect(),
+        let rails = [Side::Left, Side::Right].map(|side| {
+            RailLine::new(
+                self.carrier_elements[side_index(side)]
+                    .iter()
+                    .map(|&(idx, s0, s1)| self.carrier(side, idx, s0, s1))
+                    .collect(),
+            )
         });
         Ok(Viaduct {
             spec: *self.spec,

@@ -57,6 +57,7 @@ pub mod damping;
 pub mod dofs;
 pub mod error;
 pub mod frame_element;
+pub mod kernels;
 pub mod modal;
 pub mod modal_stepper;
 pub mod newmark_direct;

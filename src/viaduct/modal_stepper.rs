@@ -13,6 +13,7 @@
 
 use super::damping::rayleigh_ratio;
 use super::error::ViaductError;
+use super::kernels::{axpy, dot2, simd_available};
 use super::modal::{ModeTarget, Modes};
 use super::probe::{ProbeRows, ProbeState};
 use super::rail_map::{RailLoad, RailState, ROW_DOFS};
@@ -63,6 +64,8 @@ pub struct ModalStepper {
     static_u: Option<Vec<f64>>,
     force: Vec<f64>,
     time: f64,
+    /// Use the AVX2/FMA kernels.
+    simd: bool,
 }
 
 impl ModalStepper {
@@ -132,6 +135,7 @@ impl ModalStepper {
             static_u,
             force: vec![0.0; nmodes],
             time: 0.0,
+            simd: simd_available(),
         })
     }
 
@@ -162,7 +166,7 @@ impl ModalStepper {
             for k in 0..NR {
                 let g = cy[k] * l.fy + cz[k] * l.fz;
                 if g != 0.0 {
-                    for &(i, w) in &carrier.rows[k] {
+                    for &(i, w) in carrier.row(k) {
                         sc.add_force(i, w * g);
                     }
                 }
@@ -171,10 +175,12 @@ impl ModalStepper {
         self.force.iter_mut().for_each(|f| *f = 0.0);
         for &i in &sc.touched {
             let fi = sc.force[i];
-            let row = &self.phi_t[i * nmodes..(i + 1) * nmodes];
-            for (f, r) in self.force.iter_mut().zip(row) {
-                *f += fi * r;
-            }
+            axpy(
+                self.simd,
+                &mut self.force,
+                fi,
+                &self.phi_t[i * nmodes..(i + 1) * nmodes],
+            );
         }
     }
 
@@ -185,7 +191,7 @@ impl ModalStepper {
         }
         let nmodes = self.modes.len();
         let row = &self.phi_t[i * nmodes..(i + 1) * nmodes];
-        let (u, v) = dot2(row, &self.trial.q, &self.trial.qd);
+        let (u, v) = dot2(self.simd, row, &self.trial.q, &self.trial.qd);
         sc.stamp[i] = sc.version;
         sc.motion[i] = (u, v);
         (u, v)
@@ -216,32 +222,11 @@ impl ModalStepper {
                 .iter()
                 .map(|&(i, w)| {
                     let nm = q.len();
-                    w * dot2(&self.phi_t[i * nm..(i + 1) * nm], q, q).0
+                    w * dot2(self.simd, &self.phi_t[i * nm..(i + 1) * nm], q, q).0
                 })
                 .sum()
         })
     }
-}
-
-/// (r·a, r·b) with independent partial sums, so the compiler can vectorise and the adds
-/// do not wait on each other.
-#[inline]
-fn dot2(r: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
-    let mut su = [0.0; 4];
-    let mut sv = [0.0; 4];
-    let n4 = r.len() / 4 * 4;
-    for j in (0..n4).step_by(4) {
-        for l in 0..4 {
-            su[l] += r[j + l] * a[j + l];
-            sv[l] += r[j + l] * b[j + l];
-        }
-    }
-    let (mut u, mut v) = (su[0] + su[1] + su[2] + su[3], sv[0] + sv[1] + sv[2] + sv[3]);
-    for j in n4..r.len() {
-        u += r[j] * a[j];
-        v += r[j] * b[j];
-    }
-    (u, v)
 }
 
 /// Reusable scratch of the modal stepper.
@@ -360,7 +345,7 @@ impl Stepper for ModalStepper {
         let mut sc = self.scratch.borrow_mut();
         for k in 0..NR {
             let (mut du, mut dv) = (0.0, 0.0);
-            for &(i, w) in &carrier.rows[k] {
+            for &(i, w) in carrier.row(k) {
                 let (u, v) = self.dof_motion(&mut sc, i);
                 du += w * u;
                 dv += w * v;

@@ -46,11 +46,31 @@ pub struct Carrier {
     pub ez: f64,
     /// Element-local (y, z) ← track (y, z) rotation at the element midpoint.
     pub to_local: [[f64; 2]; 2],
-    /// For each of [`ROW_DOFS`], its expansion over the reduced unknowns.
-    pub rows: [Vec<(usize, f64)>; 10],
+    /// For each of [`ROW_DOFS`], its expansion over the reduced unknowns, stored in one
+    /// allocation (`row_start[k]..row_start[k + 1]` into `entries`) so that a pole costs
+    /// one cache miss, not ten.
+    pub row_start: [u32; 11],
+    pub entries: Box<[(usize, f64)]>,
 }
 
 impl Carrier {
+    /// Build from the 10 expansion rows.
+    pub fn pack_rows(rows: &[Vec<(usize, f64)>; 10]) -> ([u32; 11], Box<[(usize, f64)]>) {
+        let mut start = [0u32; 11];
+        let mut entries = Vec::with_capacity(rows.iter().map(Vec::len).sum());
+        for (k, r) in rows.iter().enumerate() {
+            entries.extend_from_slice(r);
+            start[k + 1] = entries.len() as u32;
+        }
+        (start, entries.into_boxed_slice())
+    }
+
+    /// Expansion of ROW_DOFS[k].
+    #[inline]
+    pub fn row(&self, k: usize) -> &[(usize, f64)] {
+        &self.entries[self.row_start[k] as usize..self.row_start[k + 1] as usize]
+    }
+
     /// Coefficients on [`ROW_DOFS`] giving the track-frame (y, z) displacement at ξ; times a
     /// force they are also the consistent generalised loads.
     pub fn coefficients(&self, xi: f64) -> ([f64; 10], [f64; 10]) {
@@ -93,18 +113,40 @@ pub struct RailPoint {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RailLine {
     pub carriers: Vec<Carrier>,
+    /// End arc of every carrier (a compact copy for the binary search: one cache line
+    /// holds 8 of them, a `Carrier` is hundreds of bytes).
+    ends: Vec<f64>,
+    /// Start arc of the first carrier.
+    start: f64,
 }
 
 impl RailLine {
+    pub fn new(carriers: Vec<Carrier>) -> Self {
+        let ends = carriers.iter().map(|c| c.s1).collect();
+        let start = carriers.first().map_or(0.0, |c| c.s0);
+        Self {
+            carriers,
+            ends,
+            start,
+        }
+    }
+
     /// The carrier under arc `s`, or `None` off the modelled spans (a rigid rail).
     pub fn locate(&self, s: f64) -> Option<RailPoint> {
-        let first = self.carriers.first()?;
-        let last = self.carriers.last()?;
-        if !(s >= first.s0 && s <= last.s1) {
+        let end = *self.ends.last()?;
+        if !(s >= self.start && s <= end) {
             return None;
         }
-        let k = self.carriers.partition_point(|c| c.s1 < s);
-        let k = k.min(self.carriers.len() - 1);
+        // Carriers are (nearly) equally long: guess the index, then walk to the right one
+        // (a binary search is a chain of dependent loads and dominated the pole cost).
+        let n = self.ends.len();
+        let mut k = (((s - self.start) / (end - self.start) * n as f64) as usize).min(n - 1);
+        while k + 1 < n && self.ends[k] < s {
+            k += 1;
+        }
+        while k > 0 && self.ends[k - 1] >= s {
+            k -= 1;
+        }
         let c = &self.carriers[k];
         let xi = ((s - c.s0) / (c.s1 - c.s0)).clamp(0.0, 1.0);
         Some(RailPoint { carrier: k, xi })

@@ -82,7 +82,7 @@ impl Viaduct {
                 for k in 0..ROW_DOFS.len() {
                     let g = cy[k] * l.fy + cz[k] * l.fz;
                     if g != 0.0 {
-                        for &(i, w) in &c.rows[k] {
+                        for &(i, w) in c.row(k) {
                             f[i] += w * g;
                         }
                     }
@@ -97,7 +97,7 @@ impl Viaduct {
         let (cy, cz) = c.coefficients(p.xi);
         let mut out = [0.0; 2];
         for k in 0..ROW_DOFS.len() {
-            let d: f64 = c.rows[k].iter().map(|&(i, w)| w * x[i]).sum();
+            let d: f64 = c.row(k).iter().map(|&(i, w)| w * x[i]).sum();
             out[0] += cy[k] * d;
             out[1] += cz[k] * d;
         }

@@ -1,0 +1,141 @@
+//! The two inner loops of the modal stepper (y += a·x and the pair of dot products), with
+//! an AVX2/FMA version chosen at run time when the CPU has it (the crate is built for the
+//! x86-64 baseline, which only has SSE2).
+
+/// Whether the AVX2 + FMA kernels can run here.
+pub fn simd_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// y += a x.
+#[inline]
+pub fn axpy(simd: bool, y: &mut [f64], a: f64, x: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if simd {
+        // SAFETY: `simd` is only true when `simd_available()` found AVX2 and FMA.
+        unsafe { axpy_avx2(y, a, x) };
+        return;
+    }
+    let _ = simd;
+    for (v, w) in y.iter_mut().zip(x) {
+        *v += a * w;
+    }
+}
+
+/// (r·a, r·b).
+#[inline]
+pub fn dot2(simd: bool, r: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    if simd {
+        // SAFETY: as in `axpy`.
+        return unsafe { dot2_avx2(r, a, b) };
+    }
+    let _ = simd;
+    dot2_portable(r, a, b)
+}
+
+/// Independent partial sums so the adds do not wait on each other.
+#[inline(always)]
+fn dot2_portable(r: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
+    let mut su = [0.0; 8];
+    let mut sv = [0.0; 8];
+    let n8 = r.len().min(a.len()).min(b.len()) / 8 * 8;
+    for j in (0..n8).step_by(8) {
+        for l in 0..8 {
+            su[l] += r[j + l] * a[j + l];
+            sv[l] += r[j + l] * b[j + l];
+        }
+    }
+    let (mut u, mut v) = (su.iter().sum::<f64>(), sv.iter().sum::<f64>());
+    for j in n8..r.len().min(a.len()).min(b.len()) {
+        u += r[j] * a[j];
+        v += r[j] * b[j];
+    }
+    (u, v)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn axpy_avx2(y: &mut [f64], a: f64, x: &[f64]) {
+    use std::arch::x86_64::*;
+    let n = y.len().min(x.len());
+    let n4 = n / 4 * 4;
+    let va = _mm256_set1_pd(a);
+    let (py, px) = (y.as_mut_ptr(), x.as_ptr());
+    let mut j = 0;
+    while j < n4 {
+        // SAFETY: j + 4 ≤ n4 ≤ both lengths.
+        let v = _mm256_fmadd_pd(va, _mm256_loadu_pd(px.add(j)), _mm256_loadu_pd(py.add(j)));
+        _mm256_storeu_pd(py.add(j), v);
+        j += 4;
+    }
+    for k in n4..n {
+        y[k] = x[k].mul_add(a, y[k]);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn dot2_avx2(r: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
+    use std::arch::x86_64::*;
+    let n = r.len().min(a.len()).min(b.len());
+    let n8 = n / 8 * 8;
+    let (pr, pa, pb) = (r.as_ptr(), a.as_ptr(), b.as_ptr());
+    let (mut u0, mut u1, mut v0, mut v1) = (
+        _mm256_setzero_pd(),
+        _mm256_setzero_pd(),
+        _mm256_setzero_pd(),
+        _mm256_setzero_pd(),
+    );
+    let mut j = 0;
+    while j < n8 {
+        // SAFETY: j + 8 ≤ n8 ≤ all three lengths.
+        let r0 = _mm256_loadu_pd(pr.add(j));
+        let r1 = _mm256_loadu_pd(pr.add(j + 4));
+        u0 = _mm256_fmadd_pd(r0, _mm256_loadu_pd(pa.add(j)), u0);
+        u1 = _mm256_fmadd_pd(r1, _mm256_loadu_pd(pa.add(j + 4)), u1);
+        v0 = _mm256_fmadd_pd(r0, _mm256_loadu_pd(pb.add(j)), v0);
+        v1 = _mm256_fmadd_pd(r1, _mm256_loadu_pd(pb.add(j + 4)), v1);
+        j += 8;
+    }
+    let mut lanes = [0.0; 4];
+    _mm256_storeu_pd(lanes.as_mut_ptr(), _mm256_add_pd(u0, u1));
+    let mut u = lanes.iter().sum::<f64>();
+    _mm256_storeu_pd(lanes.as_mut_ptr(), _mm256_add_pd(v0, v1));
+    let mut v = lanes.iter().sum::<f64>();
+    for k in n8..n {
+        u += r[k] * a[k];
+        v += r[k] * b[k];
+    }
+    (u, v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kernels_agree_with_plain_loops() {
+        let x: Vec<f64> = (0..103).map(|i| (i as f64 * 0.37).sin()).collect();
+        let a: Vec<f64> = (0..103).map(|i| (i as f64 * 0.11).cos()).collect();
+        let b: Vec<f64> = (0..103).map(|i| 1.0 / (1.0 + i as f64)).collect();
+        let exact_u: f64 = x.iter().zip(&a).map(|(p, q)| p * q).sum();
+        let exact_v: f64 = x.iter().zip(&b).map(|(p, q)| p * q).sum();
+        for simd in [false, simd_available()] {
+            let (u, v) = dot2(simd, &x, &a, &b);
+            assert!((u - exact_u).abs() < 1e-12 && (v - exact_v).abs() < 1e-12);
+            let mut y = b.clone();
+            axpy(simd, &mut y, 2.5, &x);
+            for i in 0..103 {
+                assert!((y[i] - (b[i] + 2.5 * x[i])).abs() < 1e-14);
+            }
+        }
+    }
+}
