@@ -500,7 +500,7 @@ fn gemm_tn(a: &[f64], b: &[f64], n: usize) -> DMatrix<f64> {
         ar.transpose(),
         br,
         1.0,
-        faer::get_global_parallelism(),
+        faer::Par::Seq,
     );
     c
 }
@@ -512,14 +512,7 @@ fn gemm_nn(a: &[f64], y: &[f64], n: usize, q: usize) -> DMatrix<f64> {
     let ar = faer::MatRef::from_column_major_slice(a, n, d);
     let yr = faer::MatRef::from_column_major_slice(y, d, q);
     let cm = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), n, q);
-    faer::linalg::matmul::matmul(
-        cm,
-        faer::Accum::Replace,
-        ar,
-        yr,
-        1.0,
-        faer::get_global_parallelism(),
-    );
+    faer::linalg::matmul::matmul(cm, faer::Accum::Replace, ar, yr, 1.0, faer::Par::Seq);
     c
 }
 
@@ -530,12 +523,5 @@ fn gemm_sub(w: &mut [f64], a: &[f64], c: &[f64], n: usize) {
     let ar = faer::MatRef::from_column_major_slice(a, n, p);
     let cr = faer::MatRef::from_column_major_slice(c, p, q);
     let wm = faer::MatMut::from_column_major_slice_mut(w, n, q);
-    faer::linalg::matmul::matmul(
-        wm,
-        faer::Accum::Add,
-        ar,
-        cr,
-        -1.0,
-        faer::get_global_parallelism(),
-    );
+    faer::linalg::matmul::matmul(wm, faer::Accum::Add, ar, cr, -1.0, faer::Par::Seq);
 }
