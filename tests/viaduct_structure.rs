@@ -331,6 +331,8 @@ fn bad_input_gets_clear_errors() {
         Err(ViaductError::NoSuchPoint { .. })
     ));
     assert!(v.pier_top(2).is_ok());
+    assert_eq!(v.span_range(1).unwrap(), (0.0, L));
+    assert!(v.span_range(2).is_err());
     assert!(
         guideway::viaduct::newmark_direct::DirectNewmark::new(v, StepOptions::new(-1.0)).is_err()
     );

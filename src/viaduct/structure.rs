@@ -57,6 +57,14 @@ impl Viaduct {
         checked(span, self.girder_mid.len(), "span").map(|i| self.girder_mid[i])
     }
 
+    /// Arc-length range (start, end) of `span` (1-based), m: e.g. for channels addressed
+    /// as "rail of span n at 12 m".
+    pub fn span_range(&self, span: usize) -> Result<(f64, f64), ViaductError> {
+        let i = checked(span, self.spec.spans, "span")?;
+        let s0 = self.spec.start + i as f64 * self.spec.span_length;
+        Ok((s0, s0 + self.spec.span_length))
+    }
+
     /// Pier-top node of support line `pier` (1-based, spans + 1 of them).
     pub fn pier_top(&self, pier: usize) -> Result<usize, ViaductError> {
         checked(pier, self.pier_tops.len(), "pier").map(|i| self.pier_tops[i])
