@@ -162,26 +162,6 @@ pub fn bending_shape(xi: f64, l: f64, phi: f64) -> [f64; 4] {
     ]
 }
 
-/// Coefficients on the 12 local DOFs that give the lateral (v) and vertical (w) displacement
-/// of the point at ξ offset by (`ey`, `ez`) from the axis (through the twist: v − φ·ez,
-/// w + φ·ey). The same rows, times a force, are the consistent nodal loads of a point force.
-pub fn point_rows(sec: &BeamSection, l: f64, xi: f64, ey: f64, ez: f64) -> ([f64; 12], [f64; 12]) {
-    let mut rv = [0.0; 12];
-    let mut rw = [0.0; 12];
-    let ny = bending_shape(xi, l, sec.phi_y(l));
-    let nz = bending_shape(xi, l, sec.phi_z(l));
-    for a in 0..4 {
-        rv[PLANE_XY[a]] += ny[a];
-        rw[PLANE_XZ[a]] += FLIP_XZ[a] * nz[a];
-    }
-    let twist = [1.0 - xi, xi];
-    for (node, t) in twist.iter().enumerate() {
-        rv[3 + 6 * node] -= t * ez;
-        rw[3 + 6 * node] += t * ey;
-    }
-    (rv, rw)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
