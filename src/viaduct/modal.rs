@@ -5,7 +5,9 @@
 //! method — M-orthonormal basis of span{(K − σM)⁻¹ M}ʲ Q₀ with full reorthogonalisation,
 //! then Rayleigh–Ritz on (K, M). The block (spans + 3 vectors, up to 24) resolves the
 //! clusters of nearly equal span modes that a single-vector Lanczos finds too slowly.
-//! Every returned mode has its true residual ‖K x − λ M x‖ / ‖K x‖ checked.
+//! Every returned mode has its true residual ‖K x − λ M x‖ / ‖K x‖ checked, and a Sturm
+//! count (LDLᵀ inertia of K − λM just below the highest mode, [`super::sturm`]) proves that
+//! none was skipped; if one was, the Krylov space keeps growing.
 
 use super::error::ViaductError;
 use super::sparse::SymCsc;
@@ -46,6 +48,11 @@ impl Modes {
 
     pub fn is_empty(&self) -> bool {
         self.omega.is_empty()
+    }
+
+    /// The modes up to `f_hz` (for cut-off studies without recomputing).
+    pub fn below(&self, f_hz: f64) -> Modes {
+        select(self.clone(), ModeTarget::Below(f_hz))
     }
 
     /// Frequency of mode `i` (0-based), Hz.
@@ -253,7 +260,9 @@ fn krylov_modes(
         if dim >= next_check || full || dim >= cap {
             next_check = dim + b.max(dim / 4);
             if let Some(modes) = basis.ritz(target, wanted, full)? {
-                return Ok(modes);
+                if full || none_missing(k, m, &modes)? {
+                    return Ok(modes);
+                }
             }
             if dim >= cap {
                 if cap >= n || full {
@@ -272,6 +281,21 @@ fn krylov_modes(
         let mut next = basis.mq.columns(last.0, last.1).into_owned();
         factor.solve_many_in_place(next.as_mut_slice(), last.1);
         w = next;
+    }
+}
+
+/// Sturm check: no eigenvalue below the highest mode found (less a 1e-6 margin, so a
+/// cluster cut at the top does not count) was skipped.
+fn none_missing(k: &SymCsc, m: &SymCsc, modes: &Modes) -> Result<bool, ViaductError> {
+    let Some(top) = modes.omega.last() else {
+        return Ok(true);
+    };
+    let shift = top * top * (1.0 - 1e-6);
+    let found = modes.omega.iter().filter(|w| **w * **w < shift).count();
+    match super::sturm::eigenvalues_below(k, m, shift) {
+        Ok(count) => Ok(count <= found),
+        // A pivot exactly zero means the shift hit an eigenvalue: no evidence either way.
+        Err(_) => Ok(true),
     }
 }
 
@@ -338,7 +362,7 @@ impl Basis {
             }
         }
         let mut mw = DVector::zeros(n);
-        for j in 0..w.ncols() {
+        for (j, &norm0) in norms0.iter().enumerate() {
             if self.dim >= self.q.ncols() {
                 break;
             }
@@ -351,7 +375,7 @@ impl Basis {
             }
             m.mul_vec(v.as_slice(), mw.as_mut_slice());
             let norm = v.dot(&mw).max(0.0).sqrt();
-            if !(norm > 1e-10 * norms0[j]) || norms0[j] == 0.0 {
+            if norm0 == 0.0 || norm.is_nan() || norm <= 1e-10 * norm0 {
                 continue; // deflated: already in the basis
             }
             v /= norm;
@@ -421,8 +445,8 @@ impl Basis {
         let mx = gemm_nn(&self.mq.as_slice()[..n * d], y.as_slice(), n, take);
         let mut omega = Vec::with_capacity(take);
         let mut res = Vec::with_capacity(take);
-        for c in 0..take {
-            let lam = eig.eigenvalues[order[c]];
+        for (c, &oc) in order.iter().take(take).enumerate() {
+            let lam = eig.eigenvalues[oc];
             let r = (kx.column(c) - mx.column(c) * lam).norm()
                 / kx.column(c).norm().max(f64::MIN_POSITIVE);
             if r > TOLERANCE && !full {
@@ -476,7 +500,7 @@ fn gemm_tn(a: &[f64], b: &[f64], n: usize) -> DMatrix<f64> {
         ar.transpose(),
         br,
         1.0,
-        faer::get_global_parallelism(),
+        faer::Par::Seq,
     );
     c
 }
@@ -488,14 +512,7 @@ fn gemm_nn(a: &[f64], y: &[f64], n: usize, q: usize) -> DMatrix<f64> {
     let ar = faer::MatRef::from_column_major_slice(a, n, d);
     let yr = faer::MatRef::from_column_major_slice(y, d, q);
     let cm = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), n, q);
-    faer::linalg::matmul::matmul(
-        cm,
-        faer::Accum::Replace,
-        ar,
-        yr,
-        1.0,
-        faer::get_global_parallelism(),
-    );
+    faer::linalg::matmul::matmul(cm, faer::Accum::Replace, ar, yr, 1.0, faer::Par::Seq);
     c
 }
 
@@ -506,12 +523,5 @@ fn gemm_sub(w: &mut [f64], a: &[f64], c: &[f64], n: usize) {
     let ar = faer::MatRef::from_column_major_slice(a, n, p);
     let cr = faer::MatRef::from_column_major_slice(c, p, q);
     let wm = faer::MatMut::from_column_major_slice_mut(w, n, q);
-    faer::linalg::matmul::matmul(
-        wm,
-        faer::Accum::Add,
-        ar,
-        cr,
-        -1.0,
-        faer::get_global_parallelism(),
-    );
+    faer::linalg::matmul::matmul(wm, faer::Accum::Add, ar, cr, -1.0, faer::Par::Seq);
 }

@@ -57,6 +57,14 @@ impl Viaduct {
         checked(span, self.girder_mid.len(), "span").map(|i| self.girder_mid[i])
     }
 
+    /// Arc-length range (start, end) of `span` (1-based), m: e.g. for channels addressed
+    /// as "rail of span n at 12 m".
+    pub fn span_range(&self, span: usize) -> Result<(f64, f64), ViaductError> {
+        let i = checked(span, self.spec.spans, "span")?;
+        let s0 = self.spec.start + i as f64 * self.spec.span_length;
+        Ok((s0, s0 + self.spec.span_length))
+    }
+
     /// Pier-top node of support line `pier` (1-based, spans + 1 of them).
     pub fn pier_top(&self, pier: usize) -> Result<usize, ViaductError> {
         checked(pier, self.pier_tops.len(), "pier").map(|i| self.pier_tops[i])
@@ -82,7 +90,7 @@ impl Viaduct {
                 for k in 0..ROW_DOFS.len() {
                     let g = cy[k] * l.fy + cz[k] * l.fz;
                     if g != 0.0 {
-                        for &(i, w) in &c.rows[k] {
+                        for &(i, w) in c.row(k) {
                             f[i] += w * g;
                         }
                     }
@@ -97,7 +105,7 @@ impl Viaduct {
         let (cy, cz) = c.coefficients(p.xi);
         let mut out = [0.0; 2];
         for k in 0..ROW_DOFS.len() {
-            let d: f64 = c.rows[k].iter().map(|&(i, w)| w * x[i]).sum();
+            let d: f64 = c.row(k).iter().map(|&(i, w)| w * x[i]).sum();
             out[0] += cy[k] * d;
             out[1] += cz[k] * d;
         }
@@ -128,5 +136,45 @@ fn checked(index: usize, count: usize, what: &'static str) -> Result<usize, Viad
         Ok(index - 1)
     } else {
         Err(ViaductError::NoSuchPoint { what, index, count })
+    }
+}
+
+/// Counts and masses of a built viaduct (for `show`-style output).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ViaductSummary {
+    pub nodes: usize,
+    pub dofs: usize,
+    pub girder_elements: usize,
+    pub rail_elements: usize,
+    pub pier_elements: usize,
+    pub springs: usize,
+    /// Mass of the girders, rails and piers, kg.
+    pub mass: f64,
+    /// Rayleigh α (1/s) and β (s).
+    pub alpha: f64,
+    pub beta: f64,
+}
+
+impl Viaduct {
+    /// Counts and masses.
+    pub fn summary(&self) -> ViaductSummary {
+        use super::frame_element::Member;
+        let count =
+            |f: &dyn Fn(&Member) -> bool| self.elements.iter().filter(|e| f(&e.member)).count();
+        ViaductSummary {
+            nodes: self.dofs.nodes.len(),
+            dofs: self.n_dofs(),
+            girder_elements: count(&|m| matches!(m, Member::Girder { .. })),
+            rail_elements: count(&|m| matches!(m, Member::Rail { .. })),
+            pier_elements: count(&|m| matches!(m, Member::Pier { .. })),
+            springs: self.springs.len(),
+            mass: self
+                .elements
+                .iter()
+                .map(|e| e.section.mass_per_length() * e.length)
+                .sum(),
+            alpha: self.alpha,
+            beta: self.beta,
+        }
     }
 }
