@@ -234,7 +234,7 @@ impl Simulation {
         let mut it = 0;
         while it < self.opts.max_iterations {
             it += 1;
-            self.train.solve_bodies(&self.forces);
+            self.train.solve_bodies(&self.forces)?;
             if self.opts.coupling == Coupling::Flexible {
                 let v = self.viaduct.as_mut().expect("flexible has a viaduct");
                 fill_loads(&self.train, &self.points, &self.forces, &mut self.loads);
@@ -277,7 +277,7 @@ impl Simulation {
             });
         }
         // Final consistent solve with the converged forces, then commit.
-        self.train.solve_bodies(&self.forces);
+        self.train.solve_bodies(&self.forces)?;
         if self.opts.coupling == Coupling::Flexible {
             let v = self.viaduct.as_mut().expect("flexible has a viaduct");
             fill_loads(&self.train, &self.points, &self.forces, &mut self.loads);
