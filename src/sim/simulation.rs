@@ -45,6 +45,8 @@ pub struct Simulation {
     rate: Vec<f64>,
     gaps: Vec<f64>,
     gaps_prev: Vec<f64>,
+    rail_prev_outer: Vec<f64>,
+    inner_residual: f64,
     rates: Vec<f64>,
     forces: Vec<f64>,
     forces_prev: Vec<f64>,
@@ -90,6 +92,8 @@ impl Simulation {
             rate: vec![0.0; np],
             gaps: vec![0.0; np],
             gaps_prev: vec![0.0; np],
+            rail_prev_outer: vec![0.0; np],
+            inner_residual: 0.0,
             rates: vec![0.0; np],
             forces: static_forces.clone(),
             forces_prev: static_forces.clone(),
@@ -219,8 +223,12 @@ impl Simulation {
         })
     }
 
+    /// One coupled step, block Gauss–Seidel: the viaduct is solved for the current pole
+    /// forces; with that rail motion the train (bodies, coils, controllers) is iterated
+    /// until its gaps converge; the viaduct is solved again for the new forces, and so on
+    /// until the rail motion under the poles changes by less than the tolerance. The
+    /// viaduct solve is the expensive part, so this needs about two per step.
     fn step_coupled(&mut self, t1: f64) -> Result<StepInfo, SimError> {
-        let dt = self.opts.dt;
         self.train.begin_step()?;
         for ((f, &now), &before) in self
             .forces
@@ -230,17 +238,66 @@ impl Simulation {
         {
             *f = 2.0 * now - before;
         }
+        let flexible = self.opts.coupling == Coupling::Flexible;
+        let mut outer = 0;
+        let mut inner_total = 0;
         let mut residual = f64::INFINITY;
-        let mut it = 0;
-        while it < self.opts.max_iterations {
-            it += 1;
-            self.train.solve_bodies(&self.forces)?;
-            if self.opts.coupling == Coupling::Flexible {
+        loop {
+            outer += 1;
+            if flexible {
                 let v = self.viaduct.as_mut().expect("flexible has a viaduct");
                 fill_loads(&self.train, &self.points, &self.forces, &mut self.loads);
                 v.trial(&self.loads)?;
             }
+            self.rail_prev_outer.copy_from_slice(&self.rail);
             self.rail_inputs(true);
+            if outer > 1 {
+                residual = self
+                    .rail
+                    .iter()
+                    .zip(&self.rail_prev_outer)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                if residual <= self.opts.tolerance {
+                    break;
+                }
+            }
+            if outer > self.opts.max_iterations {
+                return Err(SimError::NotConverged {
+                    time: t1,
+                    iterations: outer - 1,
+                    residual,
+                });
+            }
+            inner_total += self.iterate_train(t1)?;
+            if !flexible {
+                residual = self.inner_residual;
+                break;
+            }
+        }
+        self.train.check_gaps(t1).map_err(|e| match e {
+            TrainError::Diverged { time } => SimError::Diverged { time },
+            other => SimError::Train(other),
+        })?;
+        if let Some(v) = self.viaduct.as_mut().filter(|_| flexible) {
+            v.commit();
+        }
+        self.forces_prev.copy_from_slice(self.train.forces());
+        self.train.commit_step();
+        Ok(StepInfo {
+            iterations: inner_total.max(outer),
+            residual,
+        })
+    }
+
+    /// Iterate the train against fixed rail inputs until its gaps converge; returns the
+    /// number of iterations.
+    fn iterate_train(&mut self, t1: f64) -> Result<usize, SimError> {
+        let dt = self.opts.dt;
+        let mut it = 0;
+        loop {
+            it += 1;
+            self.train.solve_bodies(&self.forces)?;
             let f = self.train.evaluate_poles(
                 dt,
                 &self.rail,
@@ -253,43 +310,25 @@ impl Simulation {
                 return Err(SimError::Diverged { time: t1 });
             }
             if it > 1 {
-                residual = self
+                self.inner_residual = self
                     .gaps
                     .iter()
                     .zip(&self.gaps_prev)
                     .map(|(a, b)| (a - b).abs())
                     .fold(0.0, f64::max);
-                if residual <= self.opts.tolerance {
-                    break;
+                if self.inner_residual <= self.opts.tolerance {
+                    return Ok(it);
                 }
+            }
+            if it >= self.opts.max_iterations {
+                return Err(SimError::NotConverged {
+                    time: t1,
+                    iterations: it,
+                    residual: self.inner_residual,
+                });
             }
             self.gaps_prev.copy_from_slice(&self.gaps);
         }
-        self.train.check_gaps(t1).map_err(|e| match e {
-            TrainError::Diverged { time } => SimError::Diverged { time },
-            other => SimError::Train(other),
-        })?;
-        if residual > self.opts.tolerance {
-            return Err(SimError::NotConverged {
-                time: t1,
-                iterations: it,
-                residual,
-            });
-        }
-        // Final consistent solve with the converged forces, then commit.
-        self.train.solve_bodies(&self.forces)?;
-        if self.opts.coupling == Coupling::Flexible {
-            let v = self.viaduct.as_mut().expect("flexible has a viaduct");
-            fill_loads(&self.train, &self.points, &self.forces, &mut self.loads);
-            v.trial(&self.loads)?;
-            v.commit();
-        }
-        self.forces_prev.copy_from_slice(self.train.forces());
-        self.train.commit_step();
-        Ok(StepInfo {
-            iterations: it,
-            residual,
-        })
     }
 
     fn value(&self, c: &ChannelDef) -> f64 {

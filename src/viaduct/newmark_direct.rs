@@ -112,17 +112,20 @@ impl Stepper for DirectNewmark {
     }
 
     fn trial(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
-        let mut rhs = self.history.clone();
+        // Reuse the trial displacement buffer as the right-hand side (no allocation).
+        let mut rhs = std::mem::take(&mut self.trial.u);
+        rhs.clear();
+        rhs.extend_from_slice(&self.history);
         self.viaduct.add_loads(loads, &mut rhs);
         self.factor.solve_in_place(&mut rhs);
         let c = &self.committed;
         let t = &mut self.trial;
         for (i, &u1) in rhs.iter().enumerate() {
             let (v1, a1) = self.nm.update(c.u[i], c.v[i], c.a[i], u1);
-            t.u[i] = u1;
             t.v[i] = v1;
             t.a[i] = a1;
         }
+        t.u = rhs;
         Ok(())
     }
 
