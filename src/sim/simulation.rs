@@ -186,7 +186,8 @@ impl Simulation {
     /// Advance one step.
     pub fn step(&mut self) -> Result<StepInfo, SimError> {
         let dt = self.opts.dt;
-        let t1 = self.time + dt;
+        // Time from the step count, so long runs do not accumulate round-off.
+        let t1 = (self.steps + 1) as f64 * dt;
         self.place_poles(t1);
         self.fill_irregularity();
         let info = match self.opts.coupling {

@@ -345,9 +345,12 @@ pub fn mean(y: &[f64]) -> f64 {
 /// Linear interpolation at `at`; `None` outside the samples.
 pub fn interpolate(t: &[f64], y: &[f64], at: f64) -> Option<f64> {
     let (first, last) = (*t.first()?, *t.last()?);
-    if at < first || at > last {
+    // Accept times a rounding error outside the samples (t = n·dt printed as 0.02 s).
+    let eps = 1e-9 * (last - first).abs().max(1e-9);
+    if at < first - eps || at > last + eps {
         return None;
     }
+    let at = at.clamp(first, last);
     let i = t.partition_point(|x| *x <= at).clamp(1, t.len() - 1);
     let (t0, t1) = (t[i - 1], t[i]);
     if t1 == t0 {
