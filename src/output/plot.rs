@@ -185,6 +185,15 @@ fn panel(
     }
 }
 
+/// A tick label; values within rounding of zero (relative to the axis) print as 0.
+fn tick(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span {
+        "0".into()
+    } else {
+        super::format::num(v)
+    }
+}
+
 fn be(e: impl std::fmt::Display) -> PlotError {
     PlotError::Backend(e.to_string())
 }
@@ -203,6 +212,8 @@ where
     X::CoordDescType: plotters::coord::ranged1d::ValueFormatter<f64>,
     Y::CoordDescType: plotters::coord::ranged1d::ValueFormatter<f64>,
 {
+    let xspan = pts.iter().flatten().map(|p| p.0.abs()).fold(0.0, f64::max);
+    let yspan = (yr.1 - yr.0).abs().max(yr.1.abs());
     let mut chart = ChartBuilder::on(root)
         .caption(&fig.title, ("sans-serif", 22))
         .margin(14)
@@ -217,8 +228,8 @@ where
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 16))
         .light_line_style(RGBColor(235, 235, 235))
-        .x_label_formatter(&|v| super::format::num(*v))
-        .y_label_formatter(&|v| super::format::num(*v))
+        .x_label_formatter(&|v| tick(*v, xspan))
+        .y_label_formatter(&|v| tick(*v, yspan))
         .draw()
         .map_err(be)?;
     for (i, (line, p)) in fig.lines.iter().zip(pts).enumerate() {
