@@ -393,6 +393,23 @@ impl Train {
         Ok(())
     }
 
+    /// Use the explicit central-difference scheme with step `dt` instead of Newmark
+    /// (for comparison with the source's explicit solution at 4e-6 s).
+    pub fn set_explicit_time_step(&mut self, dt: f64) -> TrainResult<()> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(TrainError::InvalidSpec(format!(
+                "time step must be positive, got {dt}"
+            )));
+        }
+        self.integrator = Some(Newmark::new_explicit(
+            &self.model.mass,
+            &self.model.damping,
+            &self.model.stiffness,
+            dt,
+        )?);
+        Ok(())
+    }
+
     pub fn time_step(&self) -> Option<f64> {
         self.integrator.as_ref().map(|i| i.dt)
     }

@@ -53,6 +53,7 @@
 //! bearing dashpots.
 
 pub mod builder;
+pub mod central_difference;
 pub mod damping;
 pub mod dofs;
 pub mod error;
