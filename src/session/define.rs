@@ -80,7 +80,11 @@ fn extra_value(v: &Spanned<Value>, what: &str) -> CommandError {
     };
     CommandError::at(
         v.span,
-        format!("unexpected {} for {what}", v.node.describe()),
+        match &v.node {
+            Value::Path(p) => format!("unexpected '{}' for {what}", p.text),
+            Value::Number(n) => format!("unexpected number '{}' for {what}", n.text),
+            other => format!("unexpected {} for {what}", other.describe()),
+        },
     )
     .hint(hint)
 }
