@@ -9,6 +9,8 @@ mod query;
 pub mod run;
 mod signal;
 mod track;
+mod vehicle;
+mod viaduct;
 
 pub use args::Args;
 
@@ -146,7 +148,14 @@ pub static CORE: &[CommandSpec] = &[
 ];
 
 /// Every command table.
-pub static GROUPS: &[&[CommandSpec]] = &[CORE, track::SPECS, run::SPECS, comfort::SPECS];
+pub static GROUPS: &[&[CommandSpec]] = &[
+    CORE,
+    track::SPECS,
+    run::SPECS,
+    comfort::SPECS,
+    viaduct::SPECS,
+    vehicle::SPECS,
+];
 
 /// Every command, in table order.
 pub fn all() -> impl Iterator<Item = &'static CommandSpec> {
