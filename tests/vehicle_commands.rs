@@ -225,3 +225,41 @@ fn bad_input_is_an_error_with_a_location_and_changes_nothing() {
     assert!(lines.is_empty() && !file.exists());
     assert!(s.state.channels.get("step.gap").is_none());
 }
+
+#[test]
+fn current_controlled_pole_is_the_second_order_closed_form() {
+    // Ideal current source i = i0 + kp e + kd ė: the linearised pole is
+    // m s² + ki kd s + (ki kp − kh) = 0 (no coil dynamics), F0 = K0 (i0/h0)², m = F0/g.
+    let (k0, h0, i0, kp, kd): (f64, f64, f64, f64, f64) = (9.161e-4, 0.010, 17.51, 3000.0, 50.0);
+    let f0 = k0 * (i0 / h0) * (i0 / h0);
+    let (m, ki, kh) = (f0 / 9.81, 2.0 * f0 / i0, 2.0 * f0 / h0);
+    let wn = ((ki * kp - kh) / m).sqrt();
+    let zeta = ki * kd / (2.0 * m * wn);
+    assert!(zeta > 0.0 && zeta < 1.0);
+    let wd = wn * (1.0 - zeta * zeta).sqrt();
+    let file = std::env::temp_dir().join(format!("gw-step-current-{}.svg", std::process::id()));
+    let mut s = Session::new();
+    let (lines, warnings) = run(
+        &mut s,
+        &format!(
+            "controller C type=pd-current kp=3000 A/m kd=50 A*s/m\neigen C\n\
+             step-response C step=0.05 mm duration=1 s dt=0.1 ms to \"{}\"",
+            file.display()
+        ),
+    );
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let lam = eigenvalues(&lines);
+    assert_eq!(lam.len(), 1, "{lines:?}");
+    assert!(
+        rel(lam[0].0, -zeta * wn) < 1e-4 && rel(lam[0].1, wd) < 1e-4,
+        "{lam:?}"
+    );
+    // Released from an offset x0 at rest: x = x0 e^{−ζωn t}(cos ωd t + ζ/√(1−ζ²) sin ωd t),
+    // whose first swing past h0 is x0 exp(−ζπ/√(1−ζ²)). The nonlinearity is ~ step/h0.
+    let expected = 100.0 * (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp();
+    let overshoot = value(&lines, "overshoot");
+    assert!(
+        rel(overshoot, expected) < 0.03,
+        "overshoot {overshoot} % vs {expected} %"
+    );
+}

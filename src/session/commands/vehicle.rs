@@ -32,7 +32,7 @@ pub static SPECS: &[CommandSpec] = &[
     CommandSpec {
         name: "eigen",
         synopsis: "eigen [TRAIN | CONTROLLER] [count=N]",
-        help: "Eigenvalues of the train linearised about its static equilibrium on a rigid guideway, with coils and controllers (default: the active train; a controller's name gives a single levitation pole of mass P0/g with that controller). One line per eigenvalue (or conjugate pair), lowest |λ| first: λ in 1/s, damped frequency, damping ratio and the body and motion that dominate it. count=N lists the first N (default 20). A warning is given when any eigenvalue has a positive real part. A 5-car train has ≈ 2300 states: expect tens of seconds.",
+        help: "Eigenvalues of the train linearised about its static equilibrium on a rigid guideway, with coils and controllers (default: the active train; a controller's name gives a single levitation pole of mass P0/g with that controller). One line per eigenvalue (or conjugate pair), lowest |λ| first: λ in 1/s, damped frequency, damping ratio and the body and motion that dominate it. count=N lists the first N (default 20). A warning is given when any eigenvalue has a positive real part. A 5-car train has ≈ 2300 states: expect ≈ 10 s or more.",
         example: "eigen pd",
         run: eigen,
     },
