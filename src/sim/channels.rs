@@ -13,7 +13,15 @@
 //! Body quantities Q: `ux uy uz` (m), `roll pitch yaw` or `rx ry rz` (rad); rates
 //! `vx vy vz` (m/s), `roll_rate pitch_rate yaw_rate` (rad/s); accelerations
 //! `ax ay az` (m/s²), `roll_acc pitch_acc yaw_acc` (rad/s²). On straight track these
-//! are absolute; on curves they are relative to the trajectory frame.
+//! are absolute; on curves they are relative to the body's trajectory frame.
+//!
+//! Absolute and track quantities of a body (any route; see [`super::curving`]):
+//! `ay_abs az_abs` (m/s²) — what an accelerometer on the body reads in the body's own
+//! axes (absolute acceleration minus gravity, 1 g removed from z; on a curve the lateral
+//! part includes the unbalanced v²k cos φ − g sin φ), `roll_abs` (rad, track roll at
+//! the body + relative roll; + raises the left side), `roll_rate_abs` (rad/s), and the
+//! track under the body: `hd` (m, outer over inner rail), `rhd` (m/s, v·dHD/ds),
+//! `cant` (rad, + raises the outer rail).
 
 use crate::track::Side;
 use crate::train::train::Train;
@@ -37,6 +45,33 @@ pub enum PoleQuantity {
     Voltage,
 }
 
+/// A frame-based quantity of a body: absolute motion or the track under it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrameQuantity {
+    AyAbs,
+    AzAbs,
+    RollAbs,
+    RollRateAbs,
+    Hd,
+    Rhd,
+    Cant,
+}
+
+/// Frame quantity words → (quantity, unit).
+pub fn frame_quantity(q: &str) -> Option<(FrameQuantity, &'static str)> {
+    use FrameQuantity::*;
+    Some(match q {
+        "ay_abs" => (AyAbs, "m/s^2"),
+        "az_abs" => (AzAbs, "m/s^2"),
+        "roll_abs" => (RollAbs, "rad"),
+        "roll_rate_abs" => (RollRateAbs, "rad/s"),
+        "hd" => (Hd, "m"),
+        "rhd" => (Rhd, "m/s"),
+        "cant" => (Cant, "rad"),
+        _ => return None,
+    })
+}
+
 /// Where a channel's value comes from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ChannelSource {
@@ -45,6 +80,8 @@ pub enum ChannelSource {
         component: usize,
         q: Kinematic,
     },
+    /// Absolute or track quantity of a body (needs the route; straight track without).
+    Frame { body: usize, what: FrameQuantity },
     Viaduct {
         rows: ProbeRows,
         component: usize,
@@ -90,7 +127,7 @@ pub fn body_quantity(q: &str) -> Option<(usize, Kinematic, &'static str)> {
     })
 }
 
-pub const BODY_QUANTITIES: &str = "ux uy uz roll pitch yaw vx vy vz roll_rate pitch_rate yaw_rate ax ay az roll_acc pitch_acc yaw_acc";
+pub const BODY_QUANTITIES: &str = "ux uy uz roll pitch yaw vx vy vz roll_rate pitch_rate yaw_rate ax ay az roll_acc pitch_acc yaw_acc ay_abs az_abs roll_abs roll_rate_abs hd rhd cant";
 
 fn pole_quantity(q: &str) -> Option<(PoleQuantity, &'static str)> {
     Some(match q {
@@ -114,6 +151,13 @@ fn body_channel(name: &str, train: &Train, body_name: &str, q: &str) -> Result<C
     let body = train
         .body(body_name)
         .ok_or_else(|| format!("'{name}': the train has no body '{body_name}'"))?;
+    if let Some((what, unit)) = frame_quantity(q) {
+        return Ok(ChannelDef {
+            name: name.into(),
+            unit,
+            source: ChannelSource::Frame { body, what },
+        });
+    }
     let (component, kin, unit) = body_quantity(q).ok_or_else(|| {
         format!("'{name}': unknown quantity '{q}'; body quantities: {BODY_QUANTITIES}")
     })?;

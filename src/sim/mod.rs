@@ -14,13 +14,15 @@
 //! Results leave through [`channels`]: named time series recorded every N steps.
 
 pub mod channels;
+pub mod curving;
 pub mod error;
 pub mod options;
 pub mod simulation;
 
 pub use simulation::RunStats;
 
-pub use channels::{ChannelDef, ChannelSource};
+pub use channels::{ChannelDef, ChannelSource, FrameQuantity};
+pub use curving::Curving;
 pub use error::SimError;
 pub use options::{Coupling, SimOptions};
 pub use simulation::{Simulation, StepInfo};

@@ -1,12 +1,13 @@
 //! One coupled run: a built train, optionally a flexible viaduct, optionally an
 //! irregularity field, advanced step by step and recorded into channels.
 
-use super::channels::{ChannelDef, ChannelSource, Kinematic, PoleQuantity};
+use super::channels::{ChannelDef, ChannelSource, FrameQuantity, Kinematic, PoleQuantity};
+use super::curving::{specific_force_straight, Curving};
 use super::error::SimError;
 use super::options::{Coupling, SimOptions};
 use crate::channel::{ChannelGroup, Recorder};
 use crate::run_control::RunControl;
-use crate::track::{IrregularityField, Side};
+use crate::track::{FrameOrigin, IrregularityField, Route, Side};
 use crate::train::error::TrainError;
 use crate::train::train::Train;
 use crate::viaduct::stepper::Stepper;
@@ -33,6 +34,8 @@ pub struct Simulation {
     viaduct: Option<Box<dyn Stepper>>,
     irregularity: Option<IrregularityField>,
     pub opts: SimOptions,
+    /// Trajectory frames on a route (None: straight, level track, every frame identity).
+    curving: Option<Curving>,
     channels: Vec<ChannelDef>,
     recorder: Recorder,
     row: Vec<f64>,
@@ -57,13 +60,41 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Set up a run from the train's static equilibrium at t = 0.
+    /// Set up a run on straight, level track from the train's static equilibrium at t = 0.
     pub fn new(
+        train: Train,
+        viaduct: Option<Box<dyn Stepper>>,
+        irregularity: Option<IrregularityField>,
+        opts: SimOptions,
+        channels: Vec<ChannelDef>,
+    ) -> Result<Simulation, SimError> {
+        Simulation::build(train, viaduct, irregularity, opts, channels, None)
+    }
+
+    /// Set up a run on a route (straight, circular, transitional) in trajectory
+    /// coordinates: every body relative to its own frame at s_ref + x_body, with the
+    /// frames' inertial loads and gravity applied each step ([`super::curving`]). The
+    /// viaduct, if any, must have been built along the same route.
+    pub fn on_route(
+        train: Train,
+        viaduct: Option<Box<dyn Stepper>>,
+        irregularity: Option<IrregularityField>,
+        opts: SimOptions,
+        channels: Vec<ChannelDef>,
+        route: Route,
+        origin: FrameOrigin,
+    ) -> Result<Simulation, SimError> {
+        let curving = Curving::new(route, origin, &train);
+        Simulation::build(train, viaduct, irregularity, opts, channels, Some(curving))
+    }
+
+    fn build(
         mut train: Train,
         viaduct: Option<Box<dyn Stepper>>,
         irregularity: Option<IrregularityField>,
         opts: SimOptions,
         channels: Vec<ChannelDef>,
+        curving: Option<Curving>,
     ) -> Result<Simulation, SimError> {
         check_options(&opts)?;
         if opts.coupling != Coupling::Rigid && viaduct.is_none() {
@@ -80,6 +111,7 @@ impl Simulation {
             viaduct,
             irregularity,
             opts,
+            curving,
             row: vec![0.0; channels.len()],
             channels,
             recorder,
@@ -123,7 +155,10 @@ impl Simulation {
             v.set_static(&self.loads)?;
         }
         self.rail_inputs(false);
-        if self.rail.iter().any(|r| *r != 0.0) && self.opts.coupling != Coupling::MovingForce {
+        let curved = self.apply_curving(0.0)?;
+        if (curved || self.rail.iter().any(|r| *r != 0.0))
+            && self.opts.coupling != Coupling::MovingForce
+        {
             let (u, v) = (self.train.state().u.clone(), self.train.state().v.clone());
             let zero = vec![0.0; self.rail.len()];
             self.train.set_state(&u, &v, &self.rail, &zero)?;
@@ -134,6 +169,23 @@ impl Simulation {
 
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// The route and frames, when the run is in trajectory coordinates.
+    pub fn curving(&self) -> Option<&Curving> {
+        self.curving.as_ref()
+    }
+
+    /// Trajectory-frame loads at time t for the committed motion, into the train's extra
+    /// load; returns whether any is non-zero.
+    fn apply_curving(&mut self, t: f64) -> Result<bool, SimError> {
+        let Some(c) = self.curving.as_mut() else {
+            return Ok(false);
+        };
+        let o = &self.opts;
+        let load = c.update(&self.train, o.s_ref(t), o.speed_at(t), o.accel);
+        self.train.set_extra_load(load)?;
+        Ok(load.iter().any(|l| *l != 0.0))
     }
 
     pub fn stats(&self) -> RunStats {
@@ -229,6 +281,7 @@ impl Simulation {
     /// until the rail motion under the poles changes by less than the tolerance. The
     /// viaduct solve is the expensive part, so this needs about two per step.
     fn step_coupled(&mut self, t1: f64) -> Result<StepInfo, SimError> {
+        self.apply_curving(t1)?;
         self.train.begin_step()?;
         for ((f, &now), &before) in self
             .forces
@@ -331,8 +384,34 @@ impl Simulation {
         }
     }
 
+    fn frame_value(&self, body: usize, what: FrameQuantity) -> f64 {
+        let st = self.train.state();
+        let m = &self.train.model;
+        let Some(c) = self.curving.as_ref() else {
+            let f = specific_force_straight(&self.train, body);
+            return match what {
+                FrameQuantity::AyAbs => f[1],
+                FrameQuantity::AzAbs => f[2],
+                FrameQuantity::RollAbs => m.body_motion(body, &st.u)[3],
+                FrameQuantity::RollRateAbs => m.body_motion(body, &st.v)[3],
+                _ => 0.0,
+            };
+        };
+        let fr = c.frame(body);
+        match what {
+            FrameQuantity::AyAbs => c.specific_force_body(&self.train, body)[1],
+            FrameQuantity::AzAbs => c.specific_force_body(&self.train, body)[2],
+            FrameQuantity::RollAbs => fr.track.roll + m.body_motion(body, &st.u)[3],
+            FrameQuantity::RollRateAbs => fr.omega[0] + m.body_motion(body, &st.v)[3],
+            FrameQuantity::Hd => fr.track.hd,
+            FrameQuantity::Rhd => fr.track.rhd(fr.v),
+            FrameQuantity::Cant => fr.track.cant,
+        }
+    }
+
     fn value(&self, c: &ChannelDef) -> f64 {
         match &c.source {
+            ChannelSource::Frame { body, what } => self.frame_value(*body, *what),
             ChannelSource::Body { body, component, q } => {
                 let st = self.train.state();
                 let x = match q {

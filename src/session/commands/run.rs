@@ -13,7 +13,7 @@ use crate::model::{Kind, Model, Object};
 use crate::run_control::RunControl;
 use crate::sim::channels::{resolve, PathSeg};
 use crate::sim::{ChannelDef, Coupling, SimError, SimOptions, Simulation};
-use crate::track::{IrregularityField, Route, RouteSpec};
+use crate::track::{FrameOrigin, IrregularityField, Route, RouteSpec};
 
 pub static SPECS: &[CommandSpec] = &[
     CommandSpec {
@@ -162,12 +162,18 @@ fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
         None => Route::build(&RouteSpec::new(crate::track::SML_GAUGE).straight(10_000.0))
             .map_err(|e| CommandError::new(e.to_string()))?,
     };
-    if let Some(r) = model.active(Kind::Route) {
-        if r.sections.iter().any(|s| s.clause != "straight") {
-            return Err(CommandError::new(format!("route {} is curved: this version of the coupled solver runs on straight track only", r.name))
-                .hint("trajectory coordinates for curves come with the curved-track solver; use a straight route, or geometry/pct curve for curve studies"));
-        }
-    }
+    let origin = match model
+        .active(Kind::Route)
+        .and_then(|r| r.value("origin"))
+        .and_then(|v| v.as_word().map(str::to_string))
+        .as_deref()
+    {
+        Some("inner-rail") => FrameOrigin::InnerRail,
+        _ => FrameOrigin::Centreline,
+    };
+    let curved = model
+        .active(Kind::Route)
+        .is_some_and(|r| r.sections.iter().any(|s| s.clause != "straight"));
     let (x_min, x_max) = front_offset(&train);
     let (span_start, span_end, spans) = match viaduct_obj {
         Some(o) => {
@@ -224,8 +230,13 @@ fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
         None => None,
     };
     let channels = channel_defs(model, &train, viaduct.as_deref(), spans, cars)?;
-    let sim = Simulation::new(train, stepper, irregularity, opts, channels)
-        .map_err(|e| CommandError::new(e.to_string()))?;
+    // Straight routes take the plain path (every frame identity: the same numbers).
+    let sim = if curved {
+        Simulation::on_route(train, stepper, irregularity, opts, channels, route, origin)
+    } else {
+        Simulation::new(train, stepper, irregularity, opts, channels)
+    }
+    .map_err(|e| CommandError::new(e.to_string()))?;
     Ok(ActiveRun {
         sim,
         model: model.clone(),

@@ -1,0 +1,252 @@
+//! Trajectory coordinates for the coupled run on any route (physics.md §4).
+//!
+//! Every body moves by small (y, z, roll, pitch, yaw) relative to its own trajectory
+//! frame, which follows the undeformed track at the body's arc length
+//! `s_b = s_ref(t) + x_b` (x_b the body's nominal position along the train). M, C, K
+//! keep their straight-track form; the curve enters as a per-step generalised load
+//! (applied with `Train::set_extra_load` before `begin_step`), per body of mass m and
+//! principal inertia J (frame axes), at its reference point:
+//!
+//! ```text
+//! f = m (Rᵀg − g₀) − m a_P − m (2 Ω×u̇ + Ω̇×u + Ω×(Ω×u))
+//! τ = −J Ω̇ − Ω×(J Ω) − (Ω×(J θ̇) + θ̇×(J Ω))
+//! ```
+//!
+//! with `a_P = Rᵀ r̈_O + Ω̇×ρ + Ω×(Ω×ρ)` the absolute acceleration of the body's nominal
+//! point ρ (frame axes, from the frame origin), `g₀ = (0, 0, −g)` the straight-track
+//! gravity that the static equilibrium already carries, and u, u̇, θ̇ the body's
+//! relative motion of the last committed step (these motion-dependent terms are ≤ 1e-3
+//! of the frame terms on the SML curves, so taking them one step late is harmless).
+//! Because `a_P` is the acceleration of a point, the load does not depend on the choice
+//! of frame origin (centreline or inner rail): only ρ changes with it.
+//!
+//! Not modelled: motion along x (no x DOFs, no longitudinal force path through the
+//! propulsion), so the along-track component of f (−m s̈ from a speed profile, and the
+//! tiny tangential parts of the other terms) is dropped; the speed profile still enters
+//! the frame kinematics (ψ̈ = s̈ k + v² k′, φ̈ = s̈ φ′ + v² φ″).
+//!
+//! Approximations (sizes for the SML transition, 300 km/h, R = 3300 m, 12° cant):
+//! - springs between bodies keep their straight-track rows, so the rotation between the
+//!   frames of two connected bodies is not seen as a spring deformation: between a
+//!   car body and its outer bogies (9.3 m apart) the track twist φ′·Δx reaches 1e-2 rad
+//!   at the transition midpoint (φ′ ≤ 1.13e-3 rad/m), the yaw k·Δx 2.8e-3 rad;
+//! - a pole's gap and force are taken along its direction in its body's frame while the
+//!   rail load/state is in the track frame at the pole's own arc length; the two frames
+//!   differ by (x_pole − x_body)·(k, φ′) ≤ 1.7e-3 rad (half a magnet, 1.55 m), which
+//!   tilts a 2.8 kN levitation force by ≈ 5 N, and the chord of a rigid magnet departs
+//!   from the curved rail by the versine k Δx²/2 ≤ 0.36 mm laterally and by the twist
+//!   φ′ Δx y ≤ 2.4 mm vertically at the magnet ends (|y| = 1.4 m) — as in the source,
+//!   each component in its own frame, these geometric offsets are not fed to the gaps;
+//! - the body's nominal height above the frame origin is its z in the vehicle
+//!   description (the vehicle's reference level taken at the track reference), which
+//!   enters only the lever arms of Ω̇×ρ and Ω×(Ω×ρ).
+
+use crate::track::{FrameOrigin, Route, TrajectoryFrame};
+use crate::train::multibody::{MultibodyModel, SparseRow};
+use crate::train::train::Train;
+use nalgebra::Vector3;
+
+/// One body's data for the inertial load.
+#[derive(Debug, Clone)]
+struct BodyGeom {
+    body: usize,
+    /// Index of its frame in `Curving::xs`.
+    frame: usize,
+    mass: f64,
+    inertia: Vector3<f64>,
+    /// Nominal (y, z) from the centreline (x = 0: the frame sits at the body's s).
+    rho_centre: Vector3<f64>,
+    /// Generalised rows of a unit force along frame y and z at the body's point: its own
+    /// motion rows, or those of the nearest body that can move that way (see `carrier`).
+    ry: SparseRow,
+    rz: SparseRow,
+}
+
+/// The route, the frame origin and the per-step frames and loads of a train on it.
+#[derive(Debug, Clone)]
+pub struct Curving {
+    pub route: Route,
+    pub origin: FrameOrigin,
+    gravity: f64,
+    /// Distinct along-train positions of the bodies (many share one, e.g. left/right).
+    xs: Vec<f64>,
+    bodies: Vec<BodyGeom>,
+    /// Frame of every body (by body index of the model), at the last update.
+    frames: Vec<TrajectoryFrame>,
+    body_frame: Vec<usize>,
+    load: Vec<f64>,
+}
+
+impl Curving {
+    pub fn new(route: Route, origin: FrameOrigin, train: &Train) -> Curving {
+        let model = &train.model;
+        let mut xs: Vec<f64> = Vec::new();
+        let mut body_frame = Vec::with_capacity(model.bodies.len());
+        let mut bodies = Vec::new();
+        for (i, b) in model.bodies.iter().enumerate() {
+            let x = b.position[0];
+            let f = match xs.iter().position(|&q| q == x) {
+                Some(f) => f,
+                None => {
+                    xs.push(x);
+                    xs.len() - 1
+                }
+            };
+            body_frame.push(f);
+            if b.mass > 0.0 || b.inertia.iter().any(|&j| j > 0.0) {
+                bodies.push(BodyGeom {
+                    body: i,
+                    frame: f,
+                    mass: b.mass,
+                    inertia: Vector3::from(b.inertia),
+                    rho_centre: Vector3::new(0.0, b.position[1], b.position[2]),
+                    ry: carrier_row(model, i, 1),
+                    rz: carrier_row(model, i, 2),
+                });
+            }
+        }
+        let f0 = TrajectoryFrame::at(&route, origin, 0.0, 0.0, 0.0);
+        Curving {
+            frames: vec![f0; xs.len()],
+            route,
+            origin,
+            gravity: model.gravity,
+            xs,
+            bodies,
+            body_frame,
+            load: vec![0.0; model.n_dofs()],
+        }
+    }
+
+    /// Frames of every body at the train position `s_ref`, speed `v`, acceleration `a`,
+    /// and the generalised inertial load for the train's committed relative motion.
+    pub fn update(&mut self, train: &Train, s_ref: f64, v: f64, a: f64) -> &[f64] {
+        for (f, &x) in self.frames.iter_mut().zip(&self.xs) {
+            *f = TrajectoryFrame::at(&self.route, self.origin, s_ref + x, v, a);
+        }
+        self.load.iter_mut().for_each(|l| *l = 0.0);
+        let st = train.state();
+        let g0 = Vector3::new(0.0, 0.0, -self.gravity);
+        for b in &self.bodies {
+            let fr = &self.frames[b.frame];
+            let rho = b.rho_centre - fr.offset;
+            let q = train.model.body_motion(b.body, &st.u);
+            let qd = train.model.body_motion(b.body, &st.v);
+            let u = Vector3::new(q[0], q[1], q[2]);
+            let ud = Vector3::new(qd[0], qd[1], qd[2]);
+            let thd = Vector3::new(qd[3], qd[4], qd[5]);
+            let (w, wd) = (fr.omega, fr.omega_dot);
+            let acc = fr.point_acceleration_local(rho)
+                + 2.0 * w.cross(&ud)
+                + wd.cross(&u)
+                + w.cross(&w.cross(&u));
+            let f = b.mass * (fr.gravity_local(self.gravity) - g0 - acc);
+            let jw = b.inertia.component_mul(&w);
+            let tau = -b.inertia.component_mul(&wd)
+                - w.cross(&jw)
+                - w.cross(&b.inertia.component_mul(&thd))
+                - thd.cross(&jw);
+            // No x DOFs and no longitudinal force path: the along-track force is dropped.
+            for (row, fk) in [(&b.ry, f[1]), (&b.rz, f[2])] {
+                for &(i, a) in &row.entries {
+                    self.load[i] += a * fk;
+                }
+            }
+            train
+                .model
+                .add_body_load(b.body, [0.0; 3], tau.into(), &mut self.load);
+        }
+        &self.load
+    }
+
+    /// The last generalised load.
+    pub fn load(&self) -> &[f64] {
+        &self.load
+    }
+
+    /// The trajectory frame of a body (model body index) at the last update.
+    pub fn frame(&self, body: usize) -> &TrajectoryFrame {
+        &self.frames[self.body_frame[body]]
+    }
+
+    /// Absolute acceleration of a body's reference point, frame axes:
+    /// a_P + ü + 2Ω×u̇ + Ω̇×u + Ω×(Ω×u) (the x part of ü is not modelled).
+    pub fn absolute_acceleration(&self, train: &Train, body: usize) -> Vector3<f64> {
+        let model = &train.model;
+        let st = train.state();
+        let fr = self.frame(body);
+        let p = model.bodies[body].position;
+        let rho = Vector3::new(0.0, p[1], p[2]) - fr.offset;
+        let q = model.body_motion(body, &st.u);
+        let qd = model.body_motion(body, &st.v);
+        let qa = model.body_motion(body, &st.a);
+        let u = Vector3::new(q[0], q[1], q[2]);
+        let ud = Vector3::new(qd[0], qd[1], qd[2]);
+        let (w, wd) = (fr.omega, fr.omega_dot);
+        fr.point_acceleration_local(rho)
+            + Vector3::new(qa[0], qa[1], qa[2])
+            + 2.0 * w.cross(&ud)
+            + wd.cross(&u)
+            + w.cross(&w.cross(&u))
+    }
+
+    /// What an accelerometer on the body reads, in the body's own axes (the frame
+    /// turned by the body's small relative rotation θ), with the 1 g of level track
+    /// removed from z: `f = a − Rᵀg`, `f_body = f − θ×f − (0, 0, g)`. On a curve its
+    /// lateral part is the unbalanced v²k cos φ − g sin φ plus g·(relative roll).
+    pub fn specific_force_body(&self, train: &Train, body: usize) -> Vector3<f64> {
+        let fr = self.frame(body);
+        let f = self.absolute_acceleration(train, body) - fr.gravity_local(self.gravity);
+        let q = train.model.body_motion(body, &train.state().u);
+        let th = Vector3::new(q[3], q[4], q[5]);
+        f - th.cross(&f) - Vector3::new(0.0, 0.0, self.gravity)
+    }
+
+    pub fn gravity(&self) -> f64 {
+        self.gravity
+    }
+}
+
+/// Row of a unit force along axis `axis` (1 y, 2 z) at body `i`'s nominal point. A body
+/// that cannot move that way (the SML levitation magnets have no y DOF, the guidance
+/// magnets no z) hands its inertial force to the nearest body that can, at the same
+/// point: it is carried by it in reality (the levitation magnet laterally by the C-frame
+/// and the guidance magnet beside it), and the curving force of its mass is not lost.
+fn carrier_row(model: &MultibodyModel, i: usize, axis: usize) -> SparseRow {
+    let b = &model.bodies[i];
+    if !b.rows[axis].is_empty() {
+        return b.rows[axis].clone();
+    }
+    let dist = |c: &crate::train::multibody::Body| {
+        (0..3)
+            .map(|k| (c.position[k] - b.position[k]).powi(2))
+            .sum::<f64>()
+    };
+    let mut best: Option<(usize, f64)> = None;
+    for (j, c) in model.bodies.iter().enumerate() {
+        if j != i && !c.rows[axis].is_empty() {
+            let d = dist(c);
+            if best.is_none_or(|(_, bd)| d < bd) {
+                best = Some((j, d));
+            }
+        }
+    }
+    let mut dir = [0.0; 3];
+    dir[axis] = 1.0;
+    match best {
+        Some((j, _)) => model.point_row(j, b.position, dir),
+        None => SparseRow::new(),
+    }
+}
+
+/// Specific force of a body on straight, level track (no route): ü − θ×(0, 0, g),
+/// the same definition as [`Curving::specific_force_body`] with every frame identity.
+pub fn specific_force_straight(train: &Train, body: usize) -> Vector3<f64> {
+    let st = train.state();
+    let g = train.model.gravity;
+    let q = train.model.body_motion(body, &st.u);
+    let qa = train.model.body_motion(body, &st.a);
+    let th = Vector3::new(q[3], q[4], q[5]);
+    let f = Vector3::new(qa[0], qa[1], qa[2] + g);
+    f - th.cross(&f) - Vector3::new(0.0, 0.0, g)
+}

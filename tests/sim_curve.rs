@@ -1,0 +1,353 @@
+//! The coupled run in trajectory coordinates (physics.md §4, validation.md items 8–9):
+//! one SML car on a rigid guideway (the viaduct plays no part in these checks) at
+//! 300 km/h, each check against an independent answer.
+
+use guideway::channel::ChannelGroup;
+use guideway::sim::channels::{resolve, PathSeg};
+use guideway::sim::{ChannelDef, Coupling, SimOptions, Simulation};
+use guideway::track::{
+    Cant, CurveState, FrameOrigin, IrregularityField, IrregularitySpec, Route, RouteSpec,
+    TransitionForm, SML_GAUGE,
+};
+use guideway::train::train::{MagnetSystemSpec, Train};
+use guideway::train::{sml, PoleKind, SmlParams};
+
+const V: f64 = 300.0 / 3.6;
+const DT: f64 = 3.6e-4;
+
+fn train() -> Train {
+    Train::build(
+        &sml::sml_train(1, &SmlParams::default()),
+        &MagnetSystemSpec::default(),
+    )
+    .unwrap()
+}
+
+fn opts(s_start: f64) -> SimOptions {
+    SimOptions {
+        dt: DT,
+        speed: V,
+        s_start,
+        tolerance: 1e-10,
+        max_iterations: 30,
+        coupling: Coupling::Rigid,
+        ..SimOptions::default()
+    }
+}
+
+/// Channel definitions from plain names like `car[1].ay_abs`.
+fn channels(t: &Train, names: &[&str]) -> Vec<ChannelDef> {
+    names
+        .iter()
+        .map(|n| {
+            let segs: Vec<PathSeg> = n
+                .split('.')
+                .map(|p| {
+                    let (name, index) = match p.find('[') {
+                        Some(i) => (&p[..i], vec![p[i + 1..p.len() - 1].parse().unwrap()]),
+                        None => (p, vec![]),
+                    };
+                    PathSeg {
+                        name: name.into(),
+                        index,
+                        arg: None,
+                    }
+                })
+                .collect();
+            resolve(n, &segs, t, None).unwrap()
+        })
+        .collect()
+}
+
+fn run(sim: &mut Simulation, t_end: f64) {
+    while sim.time() + 0.5 * sim.opts.dt < t_end {
+        sim.step().unwrap();
+    }
+}
+
+fn route(spec: RouteSpec) -> Route {
+    Route::build(&spec).unwrap()
+}
+
+fn series<'a>(g: &'a ChannelGroup, name: &str) -> &'a [f64] {
+    &g.series[name].values
+}
+
+/// Mean of a channel over times in [t0, t1].
+fn mean(g: &ChannelGroup, name: &str, t0: f64, t1: f64) -> f64 {
+    let v: Vec<f64> = g
+        .time
+        .iter()
+        .zip(series(g, name))
+        .filter(|(t, _)| **t >= t0 && **t <= t1)
+        .map(|(_, x)| *x)
+        .collect();
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0, |m, (x, y)| m.max((x - y).abs()))
+}
+
+/// Net lateral force of the guidance poles on the vehicle (frame y), N.
+fn guidance_lateral(t: &Train) -> f64 {
+    t.poles
+        .iter()
+        .zip(t.forces())
+        .filter(|(p, _)| p.kind == PoleKind::Guidance)
+        .map(|(p, f)| f * p.direction[1])
+        .sum()
+}
+
+fn total_mass(t: &Train) -> f64 {
+    t.model.bodies.iter().map(|b| b.mass).sum()
+}
+
+fn irregularity(a: f64, b: f64) -> IrregularityField {
+    IrregularityField::build(&IrregularitySpec::sml(7), a, b).unwrap()
+}
+
+const RELATIVE: &[&str] = &[
+    "car[1].uy",
+    "car[1].uz",
+    "car[1].roll",
+    "car[1].ay",
+    "magnet[4].guid.left.gap",
+    "magnet[4].lev.left.gap",
+];
+
+/// Straight track through the trajectory-frame code path (every frame identity) gives
+/// the plain straight run's numbers exactly.
+#[test]
+fn straight_route_in_trajectory_frames_equals_plain_straight_run() {
+    let t = train();
+    let ch = channels(&t, RELATIVE);
+    let irr = || Some(irregularity(0.0, 200.0));
+    let mut plain = Simulation::new(t.clone(), None, irr(), opts(30.0), ch.clone()).unwrap();
+    let rt = route(RouteSpec::new(SML_GAUGE).straight(500.0));
+    let mut framed =
+        Simulation::on_route(t, None, irr(), opts(30.0), ch, rt, FrameOrigin::Centreline).unwrap();
+    run(&mut plain, 0.5);
+    run(&mut framed, 0.5);
+    let (a, b) = (plain.finish(), framed.finish());
+    for n in RELATIVE {
+        let (x, y) = (series(&a, n), series(&b, n));
+        assert!(max_abs(x) > 0.0, "{n}: the irregularity excites the car");
+        assert!(max_abs_diff(x, y) <= 1e-12 * max_abs(x), "{n} differs");
+    }
+}
+
+/// The inertial load is that of each body's nominal point, whatever the frame origin:
+/// centreline and inner-rail frames give the same run on the SML transition (to
+/// round-off).
+#[test]
+fn frame_origin_does_not_change_the_run() {
+    let rt = route(RouteSpec::new(SML_GAUGE).straight(20.0).transition(
+        150.0,
+        TransitionForm::Sinusoid,
+        CurveState::radius(3300.0, Cant::degrees(12.0)),
+    ));
+    let names = [
+        "car[1].uy",
+        "car[1].roll",
+        "car[1].ay_abs",
+        "car[1].roll_abs",
+    ];
+    let runs: Vec<ChannelGroup> = [FrameOrigin::Centreline, FrameOrigin::InnerRail]
+        .into_iter()
+        .map(|o| {
+            let t = train();
+            let ch = channels(&t, &names);
+            let mut s = Simulation::on_route(t, None, None, opts(0.0), ch, rt.clone(), o).unwrap();
+            run(&mut s, 1.5);
+            s.finish()
+        })
+        .collect();
+    for n in names {
+        let (x, y) = (series(&runs[0], n), series(&runs[1], n));
+        assert!(max_abs(x) > 0.0, "{n} moves on the transition");
+        assert!(
+            max_abs_diff(x, y) <= 1e-8 * max_abs(x),
+            "{n}: origins disagree"
+        );
+    }
+}
+
+/// Balanced curve (tan φ = v²/gR): the responses relative to the track equal those on
+/// straight track under the same irregularity. The lateral ones to 2 % of their peak
+/// (what remains is the frame rotation terms Ω×(Ω×ρ) ≈ 3e-4 m/s²); the vertical load
+/// grows by 1/cos φ − 1 = 2.2 % on the curve, so the vertical gap changes by a small
+/// static amount.
+#[test]
+fn balanced_curve_equals_straight_track_relative_to_the_track() {
+    let r = 3300.0;
+    let phi = (V * V / (9.80665 * r)).atan();
+    let t = train();
+    let ch = channels(&t, RELATIVE);
+    let irr = || Some(irregularity(0.0, 400.0));
+    let mut straight = Simulation::new(t.clone(), None, irr(), opts(30.0), ch.clone()).unwrap();
+    let rt = route(RouteSpec::new(SML_GAUGE).circular(2000.0, r, Cant::Angle(phi)));
+    let mut curve =
+        Simulation::on_route(t, None, irr(), opts(30.0), ch, rt, FrameOrigin::Centreline).unwrap();
+    run(&mut straight, 2.0);
+    run(&mut curve, 2.0);
+    let (a, b) = (straight.finish(), curve.finish());
+    for n in [
+        "car[1].uy",
+        "car[1].roll",
+        "car[1].ay",
+        "magnet[4].guid.left.gap",
+    ] {
+        // Deviations from the straight run's static state (a gap's is h0).
+        let x0 = series(&a, n)[0];
+        let dev = |g: &ChannelGroup| -> Vec<f64> { series(g, n).iter().map(|v| v - x0).collect() };
+        let (x, y) = (dev(&a), dev(&b));
+        let d = max_abs_diff(&x, &y) / max_abs(&x);
+        println!("{n}: peak {:.3e}, max diff {:.2} %", max_abs(&x), 100.0 * d);
+        assert!(
+            d < 0.02,
+            "{n}: balanced curve departs from straight by {:.2} %",
+            100.0 * d
+        );
+    }
+    // Vertical gap: the same dynamics about a slightly lower mean.
+    let n = "magnet[4].lev.left.gap";
+    let d = max_abs_diff(series(&a, n), series(&b, n));
+    println!("{n}: max diff {:.3e} m", d);
+    assert!(d < 2e-4, "levitation gap differs by {d} m");
+}
+
+/// Zero cant: in the steady state on the circle the guidance poles carry m v²/R of the
+/// whole train mass (each body's curving force reaches them through the suspension).
+#[test]
+fn zero_cant_curve_guidance_carries_m_v2_over_r() {
+    let r = 3300.0;
+    let rt = route(
+        RouteSpec::new(SML_GAUGE)
+            .straight(40.0)
+            .transition(
+                100.0,
+                TransitionForm::Sinusoid,
+                CurveState::radius(r, Cant::Angle(0.0)),
+            )
+            .circular(2000.0, r, Cant::Angle(0.0)),
+    );
+    let t = train();
+    let ch = channels(&t, &["car[1].ay_abs", "car[1].roll"]);
+    let m = total_mass(&t);
+    let mut sim =
+        Simulation::on_route(t, None, None, opts(20.0), ch, rt, FrameOrigin::Centreline).unwrap();
+    let mut f_sum = 0.0;
+    let mut n = 0;
+    while sim.time() < 5.0 {
+        sim.step().unwrap();
+        if sim.time() > 4.0 {
+            f_sum += guidance_lateral(&sim.train);
+            n += 1;
+        }
+    }
+    let f = f_sum / n as f64;
+    let expected = m * V * V / r;
+    println!("guidance {f:.1} N, m v²/R = {expected:.1} N");
+    assert!(
+        (f / expected - 1.0).abs() < 0.02,
+        "guidance {f} N vs m v²/R {expected} N"
+    );
+    // The car-body accelerometer reads v²/R plus the gravity component of its roll
+    // relative to the track (it leans out on its suspension).
+    let g = sim.finish();
+    let ay = mean(&g, "car[1].ay_abs", 4.0, 5.0);
+    let roll = mean(&g, "car[1].roll", 4.0, 5.0);
+    let want = V * V / r + 9.80665 * roll;
+    println!("ay_abs {ay:.4}, v²/R {:.4}, roll {roll:.2e}", V * V / r);
+    assert!((ay / want - 1.0).abs() < 0.02, "ay_abs {ay} vs {want}");
+}
+
+/// Entering a circular curve with no transition: the car body's lateral acceleration
+/// steps from 0 to about v²/R (zero cant).
+#[test]
+fn entry_without_transition_gives_a_v2_over_r_step() {
+    let r = 3300.0;
+    let rt = route(
+        RouteSpec::new(SML_GAUGE)
+            .straight(60.0)
+            .circular(2000.0, r, Cant::Angle(0.0)),
+    );
+    let t = train();
+    let ch = channels(&t, &["car[1].ay_abs", "car[1].roll"]);
+    let mut sim =
+        Simulation::on_route(t, None, None, opts(20.0), ch, rt, FrameOrigin::Centreline).unwrap();
+    run(&mut sim, 4.0);
+    let g = sim.finish();
+    // The car centre reaches the curve at t = 40 m / v = 0.48 s.
+    let before = mean(&g, "car[1].ay_abs", 0.0, 0.3);
+    let after = mean(&g, "car[1].ay_abs", 3.0, 4.0);
+    let roll = mean(&g, "car[1].roll", 3.0, 4.0);
+    let step = V * V / r;
+    println!(
+        "before {before:.2e}, after {after:.4}, v²/R {step:.4}, g·roll {:.4}",
+        9.80665 * roll
+    );
+    assert!(before.abs() < 1e-3 * step);
+    assert!((after - 9.80665 * roll - step).abs() < 0.02 * step);
+}
+
+/// SML transition (sinusoid, L0 = 15 spans, to R = 3300 m, cant 12°): the car-body roll
+/// follows the cant (12° on the circle, within 2 %) and the roll rate peaks where the
+/// RHD peaks (the transition midpoint).
+#[test]
+fn sml_transition_roll_follows_cant_and_roll_rate_peaks_with_rhd() {
+    let l0 = 15.0 * 24.768;
+    let rt = route(
+        RouteSpec::new(SML_GAUGE)
+            .straight(30.0)
+            .transition(
+                l0,
+                TransitionForm::Sinusoid,
+                CurveState::radius(3300.0, Cant::degrees(12.0)),
+            )
+            .circular(500.0, 3300.0, Cant::degrees(12.0)),
+    );
+    let t = train();
+    let ch = channels(
+        &t,
+        &[
+            "car[1].roll_abs",
+            "car[1].roll_rate_abs",
+            "car[1].rhd",
+            "car[1].cant",
+        ],
+    );
+    let s0 = 20.0;
+    let mut sim =
+        Simulation::on_route(t, None, None, opts(s0), ch, rt, FrameOrigin::Centreline).unwrap();
+    let t_end = (30.0 + l0 + 100.0 - s0) / V;
+    run(&mut sim, t_end);
+    let g = sim.finish();
+    let t_circle = (30.0 + l0 + 40.0 - s0) / V;
+    let roll = mean(&g, "car[1].roll_abs", t_circle, t_end)
+        .abs()
+        .to_degrees();
+    println!("roll on the circle {roll:.3}°");
+    assert!((roll / 12.0 - 1.0).abs() < 0.02, "roll {roll}° vs cant 12°");
+    let argmax = |n: &str| {
+        let x = series(&g, n);
+        let i = (0..x.len())
+            .max_by(|&a, &b| x[a].abs().total_cmp(&x[b].abs()))
+            .unwrap();
+        g.time[i]
+    };
+    let (t_rate, t_rhd) = (argmax("car[1].roll_rate_abs"), argmax("car[1].rhd"));
+    let t_mid = (30.0 + 0.5 * l0 - s0) / V;
+    println!("roll-rate peak at {t_rate:.3} s, RHD peak at {t_rhd:.3} s, midpoint {t_mid:.3} s");
+    assert!((t_rhd - t_mid).abs() * V < 1.0, "RHD peaks at the midpoint");
+    assert!(
+        (t_rate - t_rhd).abs() * V < 5.0,
+        "roll-rate peak {:.1} m from the RHD peak",
+        (t_rate - t_rhd) * V
+    );
+}
