@@ -175,10 +175,12 @@ fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
         .active(Kind::Route)
         .is_some_and(|r| r.sections.iter().any(|s| s.clause != "straight"));
     let (x_min, x_max) = front_offset(&train);
-    let (span_start, span_end, spans) = match viaduct_obj {
+    // A rigid run still passes over the spans of a defined viaduct (start and end).
+    let (span_start, span_end, spans) = match viaduct_obj.or(model.active(Kind::Viaduct)) {
         Some(o) => {
             let s = build::viaduct::spec(o)?;
-            (s.start, s.start + s.length(), s.spans)
+            let n = if viaduct_obj.is_some() { s.spans } else { 0 };
+            (s.start, s.start + s.length(), n)
         }
         None => (50.0, 50.0 + 5.0 * 24.768, 0),
     };
