@@ -351,3 +351,45 @@ fn sml_transition_roll_follows_cant_and_roll_rate_peaks_with_rhd() {
         (t_rate - t_rhd) * V
     );
 }
+
+/// Braking at 1.5 m/s² on a zero-cant circle (speed profile s = s0 + v0 t + a t²/2): the
+/// car body's lateral acceleration follows v(t)²/R quasi-statically (the frames take the
+/// speed at each instant; motion along x itself is not modelled).
+#[test]
+fn braking_on_a_curve_follows_the_speed_profile() {
+    let r = 3300.0;
+    let a = -1.5;
+    let rt = route(
+        RouteSpec::new(SML_GAUGE)
+            .straight(40.0)
+            .transition(
+                100.0,
+                TransitionForm::Sinusoid,
+                CurveState::radius(r, Cant::Angle(0.0)),
+            )
+            .circular(2000.0, r, Cant::Angle(0.0)),
+    );
+    let t = train();
+    let ch = channels(&t, &["car[1].ay_abs", "car[1].roll"]);
+    let o = SimOptions {
+        accel: a,
+        ..opts(20.0)
+    };
+    let mut sim = Simulation::on_route(t, None, None, o, ch, rt, FrameOrigin::Centreline).unwrap();
+    run(&mut sim, 5.0);
+    let g = sim.finish();
+    // Over 3..5 s the speed falls from 78.8 to 75.8 m/s: compare window means.
+    let felt = mean(&g, "car[1].ay_abs", 3.0, 5.0) - 9.80665 * mean(&g, "car[1].roll", 3.0, 5.0);
+    let steps = 2000;
+    let want = (0..=steps)
+        .map(|i| {
+            let tt = 3.0 + 2.0 * i as f64 / steps as f64;
+            (V + a * tt).powi(2) / r
+        })
+        .sum::<f64>()
+        / (steps + 1) as f64;
+    let at_v0 = V * V / r;
+    println!("felt {felt:.4}, mean v(t)²/R {want:.4}, v0²/R {at_v0:.4}");
+    assert!((felt / want - 1.0).abs() < 0.01, "{felt} vs {want}");
+    assert!((at_v0 - want) / want > 0.1, "the speed change is visible");
+}

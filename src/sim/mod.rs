@@ -11,6 +11,12 @@
 //! irregularity only), `MovingForce` (the train replaced by its static pole forces moving
 //! over the viaduct: no train dynamics).
 //!
+//! Routes: [`Simulation::new`] runs on straight, level track; [`Simulation::on_route`]
+//! runs on any route in trajectory coordinates ([`curving`]): each body relative to its
+//! own track frame at s_ref(t) + x_body, the frames' inertial forces and the gravity
+//! resolved in them applied per step as the train's extra load, absolute accelerations
+//! (frame + relative) and the track under a body (HD, RHD, cant) as channels.
+//!
 //! Results leave through [`channels`]: named time series recorded every N steps.
 
 pub mod channels;
