@@ -17,6 +17,13 @@
 //! gravity that the static equilibrium already carries, and u, u̇, θ̇ the body's
 //! relative motion of the last committed step (these motion-dependent terms are ≤ 1e-3
 //! of the frame terms on the SML curves, so taking them one step late is harmless).
+//! (2Ω×u̇ ≈ 2 · 0.025 rad/s · 1e-2 m/s = 5e-4 m/s² on the SML curve: small, but kept.)
+//! A body without a DOF along frame y or z (the SML levitation magnets have no y, the
+//! guidance magnets no z) hands that component to the nearest body that has one, at its
+//! own point, so the whole train mass is accelerated round the curve.
+//! A run that starts on a curve starts from the straight-track equilibrium: the curving
+//! load arrives as a step at t = 0 (start on a straight before the curve to avoid it).
+//!
 //! Because `a_P` is the acceleration of a point, the load does not depend on the choice
 //! of frame origin (centreline or inner rail): only ρ changes with it.
 //!
@@ -25,18 +32,24 @@
 //! tiny tangential parts of the other terms) is dropped; the speed profile still enters
 //! the frame kinematics (ψ̈ = s̈ k + v² k′, φ̈ = s̈ φ′ + v² φ″).
 //!
-//! Approximations (sizes for the SML transition, 300 km/h, R = 3300 m, 12° cant):
+//! Approximations (sizes for the SML transition, 300 km/h, R = 3300 m, 12°, at its
+//! midpoint where the twist is largest: HD′ = 2h0/L0 = 2.5e-3, i.e. 1:400, and
+//! φ′ = 1.13e-3 rad/m), the same as the source's "each component in its own frame":
 //! - springs between bodies keep their straight-track rows, so the rotation between the
-//!   frames of two connected bodies is not seen as a spring deformation: between a
-//!   car body and its outer bogies (9.3 m apart) the track twist φ′·Δx reaches 1e-2 rad
-//!   at the transition midpoint (φ′ ≤ 1.13e-3 rad/m), the yaw k·Δx 2.8e-3 rad;
+//!   frames of two connected bodies is not seen as a spring deformation. This is the
+//!   largest one: relative to the car body's frame the outer rail under its outer
+//!   bogies (Δx = ±9.3 m) is HD′·Δx = ±23 mm higher or lower (the inner rail stays
+//!   level), a twist the real secondary suspension takes up and this model ignores;
+//!   in yaw the frames differ by k·Δx ≤ 2.8e-3 rad;
 //! - a pole's gap and force are taken along its direction in its body's frame while the
 //!   rail load/state is in the track frame at the pole's own arc length; the two frames
-//!   differ by (x_pole − x_body)·(k, φ′) ≤ 1.7e-3 rad (half a magnet, 1.55 m), which
-//!   tilts a 2.8 kN levitation force by ≈ 5 N, and the chord of a rigid magnet departs
-//!   from the curved rail by the versine k Δx²/2 ≤ 0.36 mm laterally and by the twist
-//!   φ′ Δx y ≤ 2.4 mm vertically at the magnet ends (|y| = 1.4 m) — as in the source,
-//!   each component in its own frame, these geometric offsets are not fed to the gaps;
+//!   differ by (x_pole − x_body)·(k, φ′) ≤ 1.7e-3 rad over half a magnet (1.55 m), which
+//!   tilts a 2.8 kN levitation force by ≈ 5 N; the chord of a rigid magnet departs
+//!   from the curved rail by the versine k Δx²/2 ≤ 0.36 mm laterally, and the outer
+//!   rail rises by HD′·Δx ≤ 3.9 mm over half a magnet relative to the magnet's frame
+//!   (which does not pitch). These geometric offsets are not fed to the gaps: with the
+//!   springs not seeing theirs either, the train follows the track rigidly in them;
+//!   feeding one without the other would make magnets and corbels fight;
 //! - the body's nominal height above the frame origin is its z in the vehicle
 //!   description (the vehicle's reference level taken at the track reference), which
 //!   enters only the lever arms of Ω̇×ρ and Ω×(Ω×ρ).
