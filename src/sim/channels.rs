@@ -21,7 +21,10 @@
 //! part includes the unbalanced v²k cos φ − g sin φ), `roll_abs` (rad, track roll at
 //! the body + relative roll; + raises the left side), `roll_rate_abs` (rad/s), and the
 //! track under the body: `hd` (m, outer over inner rail), `rhd` (m/s, v·dHD/ds),
-//! `cant` (rad, + raises the outer rail).
+//! `cant` (rad, + raises the outer rail); `hd_dyn`, `rhd_dyn`: the same with the
+//! deformation of the flexible rails (outer minus inner rail normal displacement at the
+//! body's arc length; irregularities not included), the rate as the difference between
+//! recorded samples (so it includes the motion of the deflection shape with the train).
 
 use crate::track::Side;
 use crate::train::train::Train;
@@ -54,6 +57,8 @@ pub enum FrameQuantity {
     RollRateAbs,
     Hd,
     Rhd,
+    HdDyn,
+    RhdDyn,
     Cant,
 }
 
@@ -67,6 +72,8 @@ pub fn frame_quantity(q: &str) -> Option<(FrameQuantity, &'static str)> {
         "roll_rate_abs" => (RollRateAbs, "rad/s"),
         "hd" => (Hd, "m"),
         "rhd" => (Rhd, "m/s"),
+        "hd_dyn" => (HdDyn, "m"),
+        "rhd_dyn" => (RhdDyn, "m/s"),
         "cant" => (Cant, "rad"),
         _ => return None,
     })
@@ -127,7 +134,7 @@ pub fn body_quantity(q: &str) -> Option<(usize, Kinematic, &'static str)> {
     })
 }
 
-pub const BODY_QUANTITIES: &str = "ux uy uz roll pitch yaw vx vy vz roll_rate pitch_rate yaw_rate ax ay az roll_acc pitch_acc yaw_acc ay_abs az_abs roll_abs roll_rate_abs hd rhd cant";
+pub const BODY_QUANTITIES: &str = "ux uy uz roll pitch yaw vx vy vz roll_rate pitch_rate yaw_rate ax ay az roll_acc pitch_acc yaw_acc ay_abs az_abs roll_abs roll_rate_abs hd rhd hd_dyn rhd_dyn cant";
 
 fn pole_quantity(q: &str) -> Option<(PoleQuantity, &'static str)> {
     Some(match q {

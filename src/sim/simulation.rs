@@ -37,6 +37,8 @@ pub struct Simulation {
     /// Trajectory frames on a route (None: straight, level track, every frame identity).
     curving: Option<Curving>,
     channels: Vec<ChannelDef>,
+    /// Last recorded (time, dynamic HD) of each channel, for `rhd_dyn`.
+    hd_prev: Vec<Option<(f64, f64)>>,
     recorder: Recorder,
     row: Vec<f64>,
     points: Vec<(Side, f64)>,
@@ -113,6 +115,7 @@ impl Simulation {
             opts,
             curving,
             row: vec![0.0; channels.len()],
+            hd_prev: vec![None; channels.len()],
             channels,
             recorder,
             points: vec![(Side::Left, 0.0); np],
@@ -404,9 +407,28 @@ impl Simulation {
             FrameQuantity::RollAbs => fr.track.roll + m.body_motion(body, &st.u)[3],
             FrameQuantity::RollRateAbs => fr.omega[0] + m.body_motion(body, &st.v)[3],
             FrameQuantity::Hd => fr.track.hd,
-            FrameQuantity::Rhd => fr.track.rhd(fr.v),
+            FrameQuantity::Rhd | FrameQuantity::RhdDyn => fr.track.rhd(fr.v),
+            FrameQuantity::HdDyn => self.dynamic_hd(body),
             FrameQuantity::Cant => fr.track.cant,
         }
+    }
+
+    /// HD of the deformed rails at a body's arc length: static HD + outer − inner rail
+    /// normal displacement (rigid guideway: the static HD).
+    fn dynamic_hd(&self, body: usize) -> f64 {
+        let Some(c) = self.curving.as_ref() else {
+            return 0.0;
+        };
+        let fr = c.frame(body);
+        let v = self
+            .viaduct
+            .as_ref()
+            .filter(|_| self.opts.coupling == Coupling::Flexible);
+        let deform = v.map_or(0.0, |v| {
+            let p = &fr.track;
+            v.rail_state(p.outer_side(), fr.s).disp[1] - v.rail_state(p.inner_side(), fr.s).disp[1]
+        });
+        fr.track.hd + deform
     }
 
     fn value(&self, c: &ChannelDef) -> f64 {
@@ -452,7 +474,21 @@ impl Simulation {
 
     fn record(&mut self) {
         for i in 0..self.channels.len() {
-            self.row[i] = self.value(&self.channels[i]);
+            self.row[i] = match self.channels[i].source {
+                ChannelSource::Frame {
+                    body,
+                    what: FrameQuantity::RhdDyn,
+                } => {
+                    let h = self.dynamic_hd(body);
+                    let r = match self.hd_prev[i] {
+                        Some((t0, h0)) if self.time > t0 => (h - h0) / (self.time - t0),
+                        _ => self.value(&self.channels[i]),
+                    };
+                    self.hd_prev[i] = Some((self.time, h));
+                    r
+                }
+                _ => self.value(&self.channels[i]),
+            };
         }
         self.recorder.push(self.time, &self.row);
     }
