@@ -393,3 +393,41 @@ fn braking_on_a_curve_follows_the_speed_profile() {
     assert!((felt / want - 1.0).abs() < 0.01, "{felt} vs {want}");
     assert!((at_v0 - want) / want > 0.1, "the speed change is visible");
 }
+
+/// The generalised inertial load does virtual work along a rigid shift of the whole
+/// train equal to the total frame force on all masses: lateral −M v²/R on a zero-cant
+/// circle (every body, including those without a lateral DOF, is carried round), and on
+/// a canted circle lateral −M (v²/R cos φ − g sin φ) and normal −M (v²/R sin φ + g cos φ − g).
+#[test]
+fn inertial_load_is_the_frame_force_on_every_mass() {
+    use guideway::sim::Curving;
+    let r = 3300.0;
+    let t = train();
+    let m: f64 = total_mass(&t);
+    let lateral = t.model.rigid_motion([0.0, 1.0, 0.0], [0.0; 3]);
+    let normal = t.model.rigid_motion([0.0, 0.0, 1.0], [0.0; 3]);
+    let work =
+        |load: &[f64], shift: &[f64]| load.iter().zip(shift).map(|(a, b)| a * b).sum::<f64>();
+    for cant_deg in [0.0_f64, 12.0] {
+        let phi = cant_deg.to_radians();
+        let rt = route(RouteSpec::new(SML_GAUGE).circular(5000.0, r, Cant::degrees(cant_deg)));
+        let mut c = Curving::new(rt, FrameOrigin::Centreline, &t);
+        let load = c.update(&t, 1000.0, V, 0.0).to_vec();
+        let (fy, fz) = (work(&load, &lateral), work(&load, &normal));
+        let a = V * V / r;
+        let (want_y, want_z) = (
+            -m * (a * phi.cos() - 9.80665 * phi.sin()),
+            -m * (a * phi.sin() + 9.80665 * phi.cos() - 9.80665),
+        );
+        println!("cant {cant_deg}°: Fy {fy:.1} vs {want_y:.1}, Fz {fz:.1} vs {want_z:.1}");
+        // Ω×(Ω×ρ) at the bodies' heights adds ≈ 3e-4 of the lateral term.
+        assert!(
+            (fy - want_y).abs() < 2e-3 * m * a,
+            "lateral {fy} vs {want_y}"
+        );
+        assert!(
+            (fz - want_z).abs() < 2e-3 * m * a,
+            "normal {fz} vs {want_z}"
+        );
+    }
+}
