@@ -256,7 +256,7 @@ impl Simulation {
         s.max_iterations = s.max_iterations.max(info.iterations);
         s.mean_iterations += (info.iterations as f64 - s.mean_iterations) / s.steps as f64;
         s.max_residual = s.max_residual.max(info.residual);
-        if self.steps % self.opts.record_every == 0 {
+        if self.steps.is_multiple_of(self.opts.record_every) {
             self.record();
         }
         Ok(info)
@@ -499,7 +499,7 @@ impl Simulation {
         control.progress.start("simulating", t_end);
         let result = (|| {
             while self.time + 0.5 * self.opts.dt < t_end {
-                if self.steps % 64 == 0 {
+                if self.steps.is_multiple_of(64) {
                     if control.cancel.is_cancelled() {
                         return Err(SimError::Cancelled { time: self.time });
                     }
