@@ -431,3 +431,40 @@ fn inertial_load_is_the_frame_force_on_every_mass() {
         );
     }
 }
+
+/// A run that starts on a curve can first settle there (frames at the start speed, the
+/// train held in place): it then starts from the quasi-static state — the guidance
+/// poles already carry m v²/R at t = 0 and the car-body acceleration has no start step.
+#[test]
+fn settling_on_a_curve_gives_a_quasi_static_start() {
+    let r = 3300.0;
+    let rt = route(RouteSpec::new(SML_GAUGE).circular(2000.0, r, Cant::Angle(0.0)));
+    let t = train();
+    let m = total_mass(&t);
+    let ch = channels(&t, &["car[1].ay_abs"]);
+    let mut sim =
+        Simulation::on_route(t, None, None, opts(20.0), ch, rt, FrameOrigin::Centreline).unwrap();
+    assert!(sim.starts_on_curve());
+    let settled = sim.settle(3.0, 4.0, 1e-4).unwrap();
+    assert_eq!(sim.time(), 0.0);
+    let f0 = guidance_lateral(&sim.train);
+    let want = m * V * V / r;
+    println!("settled {settled:.2} s: guidance {f0:.1} N vs {want:.1} N");
+    assert!(
+        (f0 / want - 1.0).abs() < 0.02,
+        "guidance at t = 0: {f0} vs {want}"
+    );
+    run(&mut sim, 0.5);
+    let g = sim.finish();
+    let ay = series(&g, "car[1].ay_abs");
+    let (lo, hi) = ay
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    println!("ay_abs over 0.5 s: {lo:.4} .. {hi:.4}");
+    assert!(
+        hi - lo < 0.02 * V * V / r,
+        "no start step: ay_abs spans {lo}..{hi}"
+    );
+}

@@ -37,6 +37,11 @@ pub struct Simulation {
     /// Trajectory frames on a route (None: straight, level track, every frame identity).
     curving: Option<Curving>,
     channels: Vec<ChannelDef>,
+    /// Train held at its start position, and the factor on the frame loads while
+    /// settling (see [`Simulation::settle`]).
+    frozen: bool,
+    load_scale: f64,
+    scaled: Vec<f64>,
     /// Last recorded (time, dynamic HD) of each channel, for `rhd_dyn`.
     hd_prev: Vec<Option<(f64, f64)>>,
     recorder: Recorder,
@@ -116,6 +121,9 @@ impl Simulation {
             curving,
             row: vec![0.0; channels.len()],
             hd_prev: vec![None; channels.len()],
+            frozen: false,
+            load_scale: 1.0,
+            scaled: Vec::new(),
             channels,
             recorder,
             points: vec![(Side::Left, 0.0); np],
@@ -179,6 +187,66 @@ impl Simulation {
         self.curving.as_ref()
     }
 
+    /// Whether the train starts under trajectory-frame loads (on a curve or cant).
+    pub fn starts_on_curve(&self) -> bool {
+        self.steps == 0
+            && self
+                .curving
+                .as_ref()
+                .is_some_and(|c| c.load().iter().any(|l| *l != 0.0))
+    }
+
+    /// Let the train settle at its start position under the loads of t = 0 (frames at the
+    /// start speed, the train not moving along the track, viaduct and coils free), so
+    /// that a run starting on a curve starts from its quasi-static state instead of
+    /// receiving the curving load as a step (the SML car's lateral mode on its guidance
+    /// control is lightly damped, ≈ 1.1 Hz, ζ ≈ 0.04: a step rings for many seconds).
+    /// The trajectory-frame load is ramped in smoothly, (1 − cos πt/ramp)/2, then held
+    /// until every train DOF velocity is below `tol` (m/s, rad/s) or `max_time` s have
+    /// passed; then the clock, the statistics and the records restart at t = 0. Returns
+    /// the settling time. Only before the first step.
+    pub fn settle(&mut self, ramp: f64, max_time: f64, tol: f64) -> Result<f64, SimError> {
+        if self.steps > 0 {
+            return Err(SimError::Setup(
+                "settle only before the first step of a run".into(),
+            ));
+        }
+        self.frozen = true;
+        let mut t = 0.0;
+        let result = loop {
+            t += self.opts.dt;
+            self.load_scale = if t < ramp {
+                0.5 * (1.0 - (std::f64::consts::PI * t / ramp).cos())
+            } else {
+                1.0
+            };
+            if let Err(e) = self.step() {
+                break Err(e);
+            }
+            let vmax = self
+                .train
+                .state()
+                .v
+                .iter()
+                .fold(0.0, |m: f64, v| m.max(v.abs()));
+            if (t >= ramp && vmax < tol) || t >= max_time.max(ramp) {
+                break Ok(t);
+            }
+        };
+        self.frozen = false;
+        self.load_scale = 1.0;
+        self.time = 0.0;
+        self.steps = 0;
+        self.stats = RunStats::default();
+        self.recorder = Recorder::new("run");
+        for c in &self.channels {
+            self.recorder.add_channel(&c.name, c.unit);
+        }
+        self.hd_prev.iter_mut().for_each(|h| *h = None);
+        self.record();
+        result
+    }
+
     /// Trajectory-frame loads at time t for the committed motion, into the train's extra
     /// load; returns whether any is non-zero.
     fn apply_curving(&mut self, t: f64) -> Result<bool, SimError> {
@@ -187,8 +255,15 @@ impl Simulation {
         };
         let o = &self.opts;
         let load = c.update(&self.train, o.s_ref(t), o.speed_at(t), o.accel);
-        self.train.set_extra_load(load)?;
-        Ok(load.iter().any(|l| *l != 0.0))
+        let loaded = load.iter().any(|l| *l != 0.0);
+        if self.load_scale == 1.0 {
+            self.train.set_extra_load(load)?;
+        } else {
+            self.scaled.clear();
+            self.scaled.extend(load.iter().map(|l| l * self.load_scale));
+            self.train.set_extra_load(&self.scaled)?;
+        }
+        Ok(loaded)
     }
 
     pub fn stats(&self) -> RunStats {
@@ -242,11 +317,13 @@ impl Simulation {
     pub fn step(&mut self) -> Result<StepInfo, SimError> {
         let dt = self.opts.dt;
         let t1 = self.time + dt;
-        self.place_poles(t1);
+        // Where the train is (held at t = 0 while settling).
+        let t_pos = if self.frozen { 0.0 } else { t1 };
+        self.place_poles(t_pos);
         self.fill_irregularity();
         let info = match self.opts.coupling {
             Coupling::MovingForce => self.step_moving_force()?,
-            _ => self.step_coupled(t1)?,
+            _ => self.step_coupled(t1, t_pos)?,
         };
         self.time = t1;
         self.steps += 1;
@@ -283,8 +360,8 @@ impl Simulation {
     /// until its gaps converge; the viaduct is solved again for the new forces, and so on
     /// until the rail motion under the poles changes by less than the tolerance. The
     /// viaduct solve is the expensive part, so this needs about two per step.
-    fn step_coupled(&mut self, t1: f64) -> Result<StepInfo, SimError> {
-        self.apply_curving(t1)?;
+    fn step_coupled(&mut self, t1: f64, t_pos: f64) -> Result<StepInfo, SimError> {
+        self.apply_curving(t_pos)?;
         self.train.begin_step()?;
         for ((f, &now), &before) in self
             .forces

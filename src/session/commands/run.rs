@@ -37,6 +37,8 @@ pub struct ActiveRun {
     pub sim: Simulation,
     pub model: Model,
     pub t_end: f64,
+    /// Time the train settled at its start position on a curve before t = 0, s.
+    pub settled: Option<f64>,
 }
 
 /// Front of the SML train ahead of car 1's centre, m (half a vehicle).
@@ -124,6 +126,12 @@ fn parse_channel(name: &str) -> Result<Vec<PathSeg>, CommandError> {
         })
         .collect()
 }
+
+/// Settling at the start position on a curve: ramp of the curve loads, longest
+/// settling, s, and the DOF velocity below which the train counts as settled, m/s, rad/s.
+const SETTLE_RAMP: f64 = 3.0;
+const SETTLE_MAX: f64 = 4.0;
+const SETTLE_TOL: f64 = 1e-4;
 
 /// Build a fresh simulation from the model.
 fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
@@ -239,10 +247,21 @@ fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
         Simulation::new(train, stepper, irregularity, opts, channels)
     }
     .map_err(|e| CommandError::new(e.to_string()))?;
+    // A train that starts on a curve first settles there (quasi-static start).
+    let mut sim = sim;
+    let settled = if sim.starts_on_curve() {
+        Some(
+            sim.settle(SETTLE_RAMP, SETTLE_MAX, SETTLE_TOL)
+                .map_err(|e| CommandError::new(format!("settling on the curve: {e}")))?,
+        )
+    } else {
+        None
+    };
     Ok(ActiveRun {
         sim,
         model: model.clone(),
         t_end,
+        settled,
     })
 }
 
@@ -258,7 +277,14 @@ fn ensure_run(s: &mut Session, fresh: bool, out: &mut Vec<OutLine>) -> Result<()
                 "the model changed: starting a new run".into(),
             ));
         }
-        s.active_run = Some(build_run(&s.state.model)?);
+        let run = build_run(&s.state.model)?;
+        if let Some(t) = run.settled {
+            out.push(OutLine::Info(format!(
+                "the train starts on a curve: it settled there for {} s before t = 0 (curve loads ramped in, frames at the start speed, not moving along)",
+                format::num(t)
+            )));
+        }
+        s.active_run = Some(run);
     }
     Ok(())
 }
