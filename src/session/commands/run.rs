@@ -19,7 +19,7 @@ pub static SPECS: &[CommandSpec] = &[
     CommandSpec {
         name: "run",
         synopsis: "run [for T]",
-        help: "Run the coupled train-viaduct simulation of the active train, route, viaduct, irregularity and solver settings: from the static equilibrium on the rigid approach until the train has left the modelled spans (or for the solver's duration). 'run for T' advances the current run by T (starting one if needed). Ctrl-C stops at the current step and keeps what was computed. Probed channels (probe …) are recorded; without probes a default set is.",
+        help: "Run the coupled train-viaduct simulation of the active train, route, viaduct, irregularity and solver settings: from the static equilibrium on the rigid approach until the train has left the modelled spans (or for the solver's duration). 'run for T' advances the current run by T (starting one if needed). Ctrl-C stops at the current step and keeps what was computed. Probed channels (probe …) are recorded; without probes a default set is. On a curved route every body moves relative to its own track frame (trajectory coordinates; the route's origin= key picks centreline or inner-rail frames); a train that starts on a curve first settles there with the curve loads ramped in. Absolute and track channels: car[i].ay_abs az_abs roll_abs roll_rate_abs hd rhd hd_dyn rhd_dyn cant.",
         example: "run",
         run: run,
     },
@@ -134,7 +134,7 @@ const SETTLE_MAX: f64 = 4.0;
 const SETTLE_TOL: f64 = 1e-4;
 
 /// Build a fresh simulation from the model.
-fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
+fn build_run(model: &Model, settle: bool) -> Result<ActiveRun, CommandError> {
     let t_obj = need(model, Kind::Train)?;
     let solver = model.get(crate::model::SOLVER);
     let sget = |k: &str| solver.and_then(|s| s.value(k));
@@ -249,7 +249,7 @@ fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
     .map_err(|e| CommandError::new(e.to_string()))?;
     // A train that starts on a curve first settles there (quasi-static start).
     let mut sim = sim;
-    let settled = if sim.starts_on_curve() {
+    let settled = if settle && sim.starts_on_curve() {
         Some(
             sim.settle(SETTLE_RAMP, SETTLE_MAX, SETTLE_TOL)
                 .map_err(|e| CommandError::new(format!("settling on the curve: {e}")))?,
@@ -277,7 +277,7 @@ fn ensure_run(s: &mut Session, fresh: bool, out: &mut Vec<OutLine>) -> Result<()
                 "the model changed: starting a new run".into(),
             ));
         }
-        let run = build_run(&s.state.model)?;
+        let run = build_run(&s.state.model, true)?;
         if let Some(t) = run.settled {
             out.push(OutLine::Info(format!(
                 "the train starts on a curve: it settled there for {} s before t = 0 (curve loads ramped in, frames at the start speed, not moving along)",
@@ -350,7 +350,7 @@ pub fn run(
         }
     };
     if s.dry_run {
-        build_run(&s.state.model)?;
+        build_run(&s.state.model, false)?;
         return Ok(());
     }
     ensure_run(s, dur.is_none(), out)?;
@@ -387,7 +387,7 @@ pub fn step(
         }
     };
     if s.dry_run {
-        build_run(&s.state.model)?;
+        build_run(&s.state.model, false)?;
         return Ok(());
     }
     ensure_run(s, false, out)?;
