@@ -142,6 +142,9 @@ impl Curving {
         let g0 = Vector3::new(0.0, 0.0, -self.gravity);
         for b in &self.bodies {
             let fr = &self.frames[b.frame];
+            if is_level_straight(fr) {
+                continue; // every term is exactly zero there
+            }
             let rho = b.rho_centre - fr.offset;
             let q = train.model.body_motion(b.body, &st.u);
             let qd = train.model.body_motion(b.body, &st.v);
@@ -218,6 +221,16 @@ impl Curving {
     pub fn gravity(&self) -> f64 {
         self.gravity
     }
+}
+
+/// A frame on straight, level track at constant speed: no load at all.
+fn is_level_straight(f: &TrajectoryFrame) -> bool {
+    f.track.curvature == 0.0
+        && f.track.dcurvature == 0.0
+        && f.track.roll == 0.0
+        && f.track.droll == 0.0
+        && f.track.ddroll == 0.0
+        && f.a == 0.0
 }
 
 /// Row of a unit force along axis `axis` (1 y, 2 z) at body `i`'s nominal point. A body
