@@ -22,7 +22,7 @@ pub struct SimOptions {
     pub speed: f64,
     /// Along-track acceleration, m/s² (speed profile v = speed + accel·t).
     pub accel: f64,
-    /// Arc length of the train's x = 0 point (its front) at t = 0, m.
+    /// Arc length of the train's x = 0 point at t = 0 (car 1's centre on the SML train), m.
     pub s_start: f64,
     /// Gap convergence tolerance per step, m.
     pub tolerance: f64,
