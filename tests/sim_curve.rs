@@ -468,3 +468,35 @@ fn settling_on_a_curve_gives_a_quasi_static_start() {
         "no start step: ay_abs spans {lo}..{hi}"
     );
 }
+
+/// Step halving on the SML transition (first half, to past the midpoint): the peak
+/// car-body responses in trajectory coordinates change by < 1 %.
+#[test]
+fn transition_peaks_converge_under_step_halving() {
+    let l0 = 15.0 * 24.768;
+    let rt = route(RouteSpec::new(SML_GAUGE).straight(30.0).transition(
+        l0,
+        TransitionForm::Sinusoid,
+        CurveState::radius(3300.0, Cant::degrees(12.0)),
+    ));
+    let names = ["car[1].ay_abs", "car[1].roll_rate_abs", "car[1].az_abs"];
+    let peaks: Vec<Vec<f64>> = [DT, 0.5 * DT]
+        .into_iter()
+        .map(|dt| {
+            let t = train();
+            let ch = channels(&t, &names);
+            let o = SimOptions { dt, ..opts(20.0) };
+            let mut s =
+                Simulation::on_route(t, None, None, o, ch, rt.clone(), FrameOrigin::Centreline)
+                    .unwrap();
+            run(&mut s, 3.0);
+            let g = s.finish();
+            names.iter().map(|n| max_abs(series(&g, n))).collect()
+        })
+        .collect();
+    for (k, n) in names.iter().enumerate() {
+        let (a, b) = (peaks[0][k], peaks[1][k]);
+        println!("{n}: {a:.5} vs {b:.5}");
+        assert!((a - b).abs() < 0.01 * b, "{n}: {a} at dt, {b} at dt/2");
+    }
+}
