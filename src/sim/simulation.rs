@@ -1,12 +1,13 @@
 //! One coupled run: a built train, optionally a flexible viaduct, optionally an
 //! irregularity field, advanced step by step and recorded into channels.
 
-use super::channels::{ChannelDef, ChannelSource, Kinematic, PoleQuantity};
+use super::channels::{ChannelDef, ChannelSource, FrameQuantity, Kinematic, PoleQuantity};
+use super::curving::{specific_force_straight, Curving};
 use super::error::SimError;
 use super::options::{Coupling, SimOptions};
 use crate::channel::{ChannelGroup, Recorder};
 use crate::run_control::RunControl;
-use crate::track::{IrregularityField, Side};
+use crate::track::{FrameOrigin, IrregularityField, Route, Side};
 use crate::train::error::TrainError;
 use crate::train::train::Train;
 use crate::viaduct::stepper::Stepper;
@@ -33,7 +34,16 @@ pub struct Simulation {
     viaduct: Option<Box<dyn Stepper>>,
     irregularity: Option<IrregularityField>,
     pub opts: SimOptions,
+    /// Trajectory frames on a route (None: straight, level track, every frame identity).
+    curving: Option<Curving>,
     channels: Vec<ChannelDef>,
+    /// Train held at its start position, and the factor on the frame loads while
+    /// settling (see [`Simulation::settle`]).
+    frozen: bool,
+    load_scale: f64,
+    scaled: Vec<f64>,
+    /// Last recorded (time, dynamic HD) of each channel, for `rhd_dyn`.
+    hd_prev: Vec<Option<(f64, f64)>>,
     recorder: Recorder,
     row: Vec<f64>,
     points: Vec<(Side, f64)>,
@@ -57,13 +67,41 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Set up a run from the train's static equilibrium at t = 0.
+    /// Set up a run on straight, level track from the train's static equilibrium at t = 0.
     pub fn new(
+        train: Train,
+        viaduct: Option<Box<dyn Stepper>>,
+        irregularity: Option<IrregularityField>,
+        opts: SimOptions,
+        channels: Vec<ChannelDef>,
+    ) -> Result<Simulation, SimError> {
+        Simulation::build(train, viaduct, irregularity, opts, channels, None)
+    }
+
+    /// Set up a run on a route (straight, circular, transitional) in trajectory
+    /// coordinates: every body relative to its own frame at s_ref + x_body, with the
+    /// frames' inertial loads and gravity applied each step ([`super::curving`]). The
+    /// viaduct, if any, must have been built along the same route.
+    pub fn on_route(
+        train: Train,
+        viaduct: Option<Box<dyn Stepper>>,
+        irregularity: Option<IrregularityField>,
+        opts: SimOptions,
+        channels: Vec<ChannelDef>,
+        route: Route,
+        origin: FrameOrigin,
+    ) -> Result<Simulation, SimError> {
+        let curving = Curving::new(route, origin, &train);
+        Simulation::build(train, viaduct, irregularity, opts, channels, Some(curving))
+    }
+
+    fn build(
         mut train: Train,
         viaduct: Option<Box<dyn Stepper>>,
         irregularity: Option<IrregularityField>,
         opts: SimOptions,
         channels: Vec<ChannelDef>,
+        curving: Option<Curving>,
     ) -> Result<Simulation, SimError> {
         check_options(&opts)?;
         if opts.coupling != Coupling::Rigid && viaduct.is_none() {
@@ -80,7 +118,12 @@ impl Simulation {
             viaduct,
             irregularity,
             opts,
+            curving,
             row: vec![0.0; channels.len()],
+            hd_prev: vec![None; channels.len()],
+            frozen: false,
+            load_scale: 1.0,
+            scaled: Vec::new(),
             channels,
             recorder,
             points: vec![(Side::Left, 0.0); np],
@@ -123,7 +166,10 @@ impl Simulation {
             v.set_static(&self.loads)?;
         }
         self.rail_inputs(false);
-        if self.rail.iter().any(|r| *r != 0.0) && self.opts.coupling != Coupling::MovingForce {
+        let curved = self.apply_curving(0.0)?;
+        if (curved || self.rail.iter().any(|r| *r != 0.0))
+            && self.opts.coupling != Coupling::MovingForce
+        {
             let (u, v) = (self.train.state().u.clone(), self.train.state().v.clone());
             let zero = vec![0.0; self.rail.len()];
             self.train.set_state(&u, &v, &self.rail, &zero)?;
@@ -134,6 +180,90 @@ impl Simulation {
 
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// The route and frames, when the run is in trajectory coordinates.
+    pub fn curving(&self) -> Option<&Curving> {
+        self.curving.as_ref()
+    }
+
+    /// Whether the train starts under trajectory-frame loads (on a curve or cant).
+    pub fn starts_on_curve(&self) -> bool {
+        self.steps == 0
+            && self
+                .curving
+                .as_ref()
+                .is_some_and(|c| c.load().iter().any(|l| *l != 0.0))
+    }
+
+    /// Let the train settle at its start position under the loads of t = 0 (frames at the
+    /// start speed, the train not moving along the track, viaduct and coils free), so
+    /// that a run starting on a curve starts from its quasi-static state instead of
+    /// receiving the curving load as a step (the SML car's lateral mode on its guidance
+    /// control is lightly damped, ≈ 1.1 Hz, ζ ≈ 0.04: a step rings for many seconds).
+    /// The trajectory-frame load is ramped in smoothly, (1 − cos πt/ramp)/2, then held
+    /// until every train DOF velocity is below `tol` (m/s, rad/s) or `max_time` s have
+    /// passed; then the clock, the statistics and the records restart at t = 0. Returns
+    /// the settling time. Only before the first step.
+    pub fn settle(&mut self, ramp: f64, max_time: f64, tol: f64) -> Result<f64, SimError> {
+        if self.steps > 0 {
+            return Err(SimError::Setup(
+                "settle only before the first step of a run".into(),
+            ));
+        }
+        self.frozen = true;
+        let mut t = 0.0;
+        let result = loop {
+            t += self.opts.dt;
+            self.load_scale = if t < ramp {
+                0.5 * (1.0 - (std::f64::consts::PI * t / ramp).cos())
+            } else {
+                1.0
+            };
+            if let Err(e) = self.step() {
+                break Err(e);
+            }
+            let vmax = self
+                .train
+                .state()
+                .v
+                .iter()
+                .fold(0.0, |m: f64, v| m.max(v.abs()));
+            if (t >= ramp && vmax < tol) || t >= max_time.max(ramp) {
+                break Ok(t);
+            }
+        };
+        self.frozen = false;
+        self.load_scale = 1.0;
+        self.time = 0.0;
+        self.steps = 0;
+        self.stats = RunStats::default();
+        self.recorder = Recorder::new("run");
+        for c in &self.channels {
+            self.recorder.add_channel(&c.name, c.unit);
+        }
+        self.hd_prev.iter_mut().for_each(|h| *h = None);
+        self.record();
+        result
+    }
+
+    /// Trajectory-frame loads at time t for the committed motion, into the train's extra
+    /// load; returns whether any is non-zero.
+    fn apply_curving(&mut self, t: f64) -> Result<bool, SimError> {
+        let Some(c) = self.curving.as_mut() else {
+            return Ok(false);
+        };
+        let o = &self.opts;
+        let load = c.update(&self.train, o.s_ref(t), o.speed_at(t), o.accel);
+        let loaded = load.iter().any(|l| *l != 0.0);
+        if self.load_scale == 1.0 {
+            self.train.set_extra_load(load)?;
+        } else {
+            self.scaled.clear();
+            self.scaled.extend(load.iter().map(|l| l * self.load_scale));
+            self.train.set_extra_load(&self.scaled)?;
+        }
+        Ok(loaded)
     }
 
     pub fn stats(&self) -> RunStats {
@@ -186,13 +316,15 @@ impl Simulation {
     /// Advance one step.
     pub fn step(&mut self) -> Result<StepInfo, SimError> {
         let dt = self.opts.dt;
-        // Time from the step count, so long runs do not accumulate round-off.
-        let t1 = (self.steps + 1) as f64 * dt;
-        self.place_poles(t1);
+        // Times are whole multiples of dt: no round-off drift over long runs.
+        let t1 = ((self.time + dt) / dt).round() * dt;
+        // Where the train is (held at t = 0 while settling).
+        let t_pos = if self.frozen { 0.0 } else { t1 };
+        self.place_poles(t_pos);
         self.fill_irregularity();
         let info = match self.opts.coupling {
             Coupling::MovingForce => self.step_moving_force()?,
-            _ => self.step_coupled(t1)?,
+            _ => self.step_coupled(t1, t_pos)?,
         };
         self.time = t1;
         self.steps += 1;
@@ -202,7 +334,7 @@ impl Simulation {
         s.max_iterations = s.max_iterations.max(info.iterations);
         s.mean_iterations += (info.iterations as f64 - s.mean_iterations) / s.steps as f64;
         s.max_residual = s.max_residual.max(info.residual);
-        if self.steps % self.opts.record_every == 0 {
+        if self.steps.is_multiple_of(self.opts.record_every) {
             self.record();
         }
         Ok(info)
@@ -229,7 +361,8 @@ impl Simulation {
     /// until its gaps converge; the viaduct is solved again for the new forces, and so on
     /// until the rail motion under the poles changes by less than the tolerance. The
     /// viaduct solve is the expensive part, so this needs about two per step.
-    fn step_coupled(&mut self, t1: f64) -> Result<StepInfo, SimError> {
+    fn step_coupled(&mut self, t1: f64, t_pos: f64) -> Result<StepInfo, SimError> {
+        self.apply_curving(t_pos)?;
         self.train.begin_step()?;
         for ((f, &now), &before) in self
             .forces
@@ -332,8 +465,53 @@ impl Simulation {
         }
     }
 
+    fn frame_value(&self, body: usize, what: FrameQuantity) -> f64 {
+        let st = self.train.state();
+        let m = &self.train.model;
+        let Some(c) = self.curving.as_ref() else {
+            let f = specific_force_straight(&self.train, body);
+            return match what {
+                FrameQuantity::AyAbs => f[1],
+                FrameQuantity::AzAbs => f[2],
+                FrameQuantity::RollAbs => m.body_motion(body, &st.u)[3],
+                FrameQuantity::RollRateAbs => m.body_motion(body, &st.v)[3],
+                _ => 0.0,
+            };
+        };
+        let fr = c.frame(body);
+        match what {
+            FrameQuantity::AyAbs => c.specific_force_body(&self.train, body)[1],
+            FrameQuantity::AzAbs => c.specific_force_body(&self.train, body)[2],
+            FrameQuantity::RollAbs => fr.track.roll + m.body_motion(body, &st.u)[3],
+            FrameQuantity::RollRateAbs => fr.omega[0] + m.body_motion(body, &st.v)[3],
+            FrameQuantity::Hd => fr.track.hd,
+            FrameQuantity::Rhd | FrameQuantity::RhdDyn => fr.track.rhd(fr.v),
+            FrameQuantity::HdDyn => self.dynamic_hd(body),
+            FrameQuantity::Cant => fr.track.cant,
+        }
+    }
+
+    /// HD of the deformed rails at a body's arc length: static HD + outer − inner rail
+    /// normal displacement (rigid guideway: the static HD).
+    fn dynamic_hd(&self, body: usize) -> f64 {
+        let Some(c) = self.curving.as_ref() else {
+            return 0.0;
+        };
+        let fr = c.frame(body);
+        let v = self
+            .viaduct
+            .as_ref()
+            .filter(|_| self.opts.coupling == Coupling::Flexible);
+        let deform = v.map_or(0.0, |v| {
+            let p = &fr.track;
+            v.rail_state(p.outer_side(), fr.s).disp[1] - v.rail_state(p.inner_side(), fr.s).disp[1]
+        });
+        fr.track.hd + deform
+    }
+
     fn value(&self, c: &ChannelDef) -> f64 {
         match &c.source {
+            ChannelSource::Frame { body, what } => self.frame_value(*body, *what),
             ChannelSource::Body { body, component, q } => {
                 let st = self.train.state();
                 let x = match q {
@@ -374,7 +552,21 @@ impl Simulation {
 
     fn record(&mut self) {
         for i in 0..self.channels.len() {
-            self.row[i] = self.value(&self.channels[i]);
+            self.row[i] = match self.channels[i].source {
+                ChannelSource::Frame {
+                    body,
+                    what: FrameQuantity::RhdDyn,
+                } => {
+                    let h = self.dynamic_hd(body);
+                    let r = match self.hd_prev[i] {
+                        Some((t0, h0)) if self.time > t0 => (h - h0) / (self.time - t0),
+                        _ => self.value(&self.channels[i]),
+                    };
+                    self.hd_prev[i] = Some((self.time, h));
+                    r
+                }
+                _ => self.value(&self.channels[i]),
+            };
         }
         self.recorder.push(self.time, &self.row);
     }
@@ -385,7 +577,7 @@ impl Simulation {
         control.progress.start("simulating", t_end);
         let result = (|| {
             while self.time + 0.5 * self.opts.dt < t_end {
-                if self.steps % 64 == 0 {
+                if self.steps.is_multiple_of(64) {
                     if control.cancel.is_cancelled() {
                         return Err(SimError::Cancelled { time: self.time });
                     }

@@ -13,13 +13,13 @@ use crate::model::{Kind, Model, Object};
 use crate::run_control::RunControl;
 use crate::sim::channels::{resolve, PathSeg};
 use crate::sim::{ChannelDef, Coupling, SimError, SimOptions, Simulation};
-use crate::track::{IrregularityField, Route, RouteSpec};
+use crate::track::{FrameOrigin, IrregularityField, Route, RouteSpec};
 
 pub static SPECS: &[CommandSpec] = &[
     CommandSpec {
         name: "run",
         synopsis: "run [for T]",
-        help: "Run the coupled train-viaduct simulation of the active train, route, viaduct, irregularity and solver settings: from the static equilibrium on the rigid approach until the train has left the modelled spans (or for the solver's duration). 'run for T' advances the current run by T (starting one if needed). Ctrl-C stops at the current step and keeps what was computed. Probed channels (probe …) are recorded; without probes a default set is.",
+        help: "Run the coupled train-viaduct simulation of the active train, route, viaduct, irregularity and solver settings: from the static equilibrium on the rigid approach until the train has left the modelled spans (or for the solver's duration). 'run for T' advances the current run by T (starting one if needed). Ctrl-C stops at the current step and keeps what was computed. Probed channels (probe …) are recorded; without probes a default set is. On a curved route every body moves relative to its own track frame (trajectory coordinates; the route's origin= key picks centreline or inner-rail frames); a train that starts on a curve first settles there with the curve loads ramped in. Absolute and track channels: car[i].ay_abs az_abs roll_abs roll_rate_abs hd rhd hd_dyn rhd_dyn cant.",
         example: "run",
         run: run,
     },
@@ -37,6 +37,8 @@ pub struct ActiveRun {
     pub sim: Simulation,
     pub model: Model,
     pub t_end: f64,
+    /// Time the train settled at its start position on a curve before t = 0, s.
+    pub settled: Option<f64>,
 }
 
 /// Front of the SML train ahead of car 1's centre, m (half a vehicle).
@@ -125,8 +127,14 @@ fn parse_channel(name: &str) -> Result<Vec<PathSeg>, CommandError> {
         .collect()
 }
 
+/// Settling at the start position on a curve: ramp of the curve loads, longest
+/// settling, s, and the DOF velocity below which the train counts as settled, m/s, rad/s.
+const SETTLE_RAMP: f64 = 3.0;
+const SETTLE_MAX: f64 = 4.0;
+const SETTLE_TOL: f64 = 1e-4;
+
 /// Build a fresh simulation from the model.
-fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
+fn build_run(model: &Model, settle: bool) -> Result<ActiveRun, CommandError> {
     let t_obj = need(model, Kind::Train)?;
     let solver = model.get(crate::model::SOLVER);
     let sget = |k: &str| solver.and_then(|s| s.value(k));
@@ -162,17 +170,25 @@ fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
         None => Route::build(&RouteSpec::new(crate::track::SML_GAUGE).straight(10_000.0))
             .map_err(|e| CommandError::new(e.to_string()))?,
     };
-    if let Some(r) = model.active(Kind::Route) {
-        if r.sections.iter().any(|s| s.clause != "straight") {
-            return Err(CommandError::new(format!("route {} is curved: this version of the coupled solver runs on straight track only", r.name))
-                .hint("trajectory coordinates for curves come with the curved-track solver; use a straight route, or geometry/pct curve for curve studies"));
-        }
-    }
+    let origin = match model
+        .active(Kind::Route)
+        .and_then(|r| r.value("origin"))
+        .and_then(|v| v.as_word().map(str::to_string))
+        .as_deref()
+    {
+        Some("inner-rail") => FrameOrigin::InnerRail,
+        _ => FrameOrigin::Centreline,
+    };
+    let curved = model
+        .active(Kind::Route)
+        .is_some_and(|r| r.sections.iter().any(|s| s.clause != "straight"));
     let (x_min, x_max) = front_offset(&train);
-    let (span_start, span_end, spans) = match viaduct_obj {
+    // A rigid run still passes over the spans of a defined viaduct (start and end).
+    let (span_start, span_end, spans) = match viaduct_obj.or(model.active(Kind::Viaduct)) {
         Some(o) => {
             let s = build::viaduct::spec(o)?;
-            (s.start, s.start + s.length(), s.spans)
+            let n = if viaduct_obj.is_some() { s.spans } else { 0 };
+            (s.start, s.start + s.length(), n)
         }
         None => (50.0, 50.0 + 5.0 * 24.768, 0),
     };
@@ -224,12 +240,28 @@ fn build_run(model: &Model) -> Result<ActiveRun, CommandError> {
         None => None,
     };
     let channels = channel_defs(model, &train, viaduct.as_deref(), spans, cars)?;
-    let sim = Simulation::new(train, stepper, irregularity, opts, channels)
-        .map_err(|e| CommandError::new(e.to_string()))?;
+    // Straight routes take the plain path (every frame identity: the same numbers).
+    let sim = if curved {
+        Simulation::on_route(train, stepper, irregularity, opts, channels, route, origin)
+    } else {
+        Simulation::new(train, stepper, irregularity, opts, channels)
+    }
+    .map_err(|e| CommandError::new(e.to_string()))?;
+    // A train that starts on a curve first settles there (quasi-static start).
+    let mut sim = sim;
+    let settled = if settle && sim.starts_on_curve() {
+        Some(
+            sim.settle(SETTLE_RAMP, SETTLE_MAX, SETTLE_TOL)
+                .map_err(|e| CommandError::new(format!("settling on the curve: {e}")))?,
+        )
+    } else {
+        None
+    };
     Ok(ActiveRun {
         sim,
         model: model.clone(),
         t_end,
+        settled,
     })
 }
 
@@ -245,7 +277,14 @@ fn ensure_run(s: &mut Session, fresh: bool, out: &mut Vec<OutLine>) -> Result<()
                 "the model changed: starting a new run".into(),
             ));
         }
-        s.active_run = Some(build_run(&s.state.model)?);
+        let run = build_run(&s.state.model, true)?;
+        if let Some(t) = run.settled {
+            out.push(OutLine::Info(format!(
+                "the train starts on a curve: it settled there for {} s before t = 0 (curve loads ramped in, frames at the start speed, not moving along)",
+                format::num(t)
+            )));
+        }
+        s.active_run = Some(run);
     }
     Ok(())
 }
@@ -311,7 +350,7 @@ pub fn run(
         }
     };
     if s.dry_run {
-        build_run(&s.state.model)?;
+        build_run(&s.state.model, false)?;
         return Ok(());
     }
     ensure_run(s, dur.is_none(), out)?;
@@ -348,7 +387,7 @@ pub fn step(
         }
     };
     if s.dry_run {
-        build_run(&s.state.model)?;
+        build_run(&s.state.model, false)?;
         return Ok(());
     }
     ensure_run(s, false, out)?;
