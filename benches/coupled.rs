@@ -29,6 +29,17 @@ fn window(c: &mut Criterion) {
             criterion::BatchSize::PerIteration,
         )
     });
+    g.bench_function("sml_straight_5cars_0.01s_window_explicit_4e-6", |b| {
+        b.iter_batched(
+            || {
+                let mut s = Session::new();
+                s.run_script("preset sml\nsolver method=central dt=4e-6 s\nprobe girder[2].mid.uz girder[2].mid.az car[2].az\nset T start=250 m\nstep 1", "bench", &mut |_| {}).unwrap();
+                s
+            },
+            |mut s| s.run_script("run for 0.01 s", "bench", &mut |_| {}).unwrap(),
+            criterion::BatchSize::PerIteration,
+        )
+    });
     g.finish();
 }
 

@@ -9,14 +9,16 @@
 
 use guideway::run_control::{CancelToken, NoProgress, RunControl};
 use guideway::sim::channels::{resolve, ChannelSource, Kinematic, PathSeg};
-use guideway::sim::{ChannelDef, Coupling, SimOptions, Simulation};
+use guideway::sim::{ChannelDef, Coupling, Scheme, SimOptions, Simulation};
 use guideway::track::{Side, StraightAlignment};
 use guideway::train::multibody::{ContactDirection, ContactSpec, VehicleSpec};
 use guideway::train::presets::sprung_mass;
 use guideway::train::train::{MagnetSystemSpec, Train};
+use guideway::viaduct::central_difference::CentralDifference;
 use guideway::viaduct::newmark_direct::DirectNewmark;
 use guideway::viaduct::spec::GirderSpec;
 use guideway::viaduct::stepper::StepOptions;
+use guideway::viaduct::stepper::Stepper;
 use guideway::viaduct::{BeamSection, DampingSpec, Viaduct, ViaductSpec};
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -65,6 +67,10 @@ struct Run {
 }
 
 fn simulate(v: &VehicleSpec, speed: f64, dt: f64, coupling: Coupling) -> Run {
+    simulate_with(v, speed, dt, coupling, Scheme::Implicit)
+}
+
+fn simulate_with(v: &VehicleSpec, speed: f64, dt: f64, coupling: Coupling, scheme: Scheme) -> Run {
     let train = Train::build(v, &MagnetSystemSpec::default()).unwrap();
     let viaduct = beam();
     let segs = |n: &[(&str, Option<i64>)]| -> Vec<PathSeg> {
@@ -92,8 +98,16 @@ fn simulate(v: &VehicleSpec, speed: f64, dt: f64, coupling: Coupling) -> Run {
             q: Kinematic::Acc,
         },
     };
-    let stepper = DirectNewmark::new(viaduct.clone(), StepOptions::new(dt)).unwrap();
+    let stepper: Box<dyn Stepper> = match scheme {
+        Scheme::Implicit => {
+            Box::new(DirectNewmark::new(viaduct.clone(), StepOptions::new(dt)).unwrap())
+        }
+        Scheme::Explicit => {
+            Box::new(CentralDifference::new(viaduct.clone(), StepOptions::new(dt)).unwrap())
+        }
+    };
     let opts = SimOptions {
+        scheme,
         dt,
         speed,
         s_start: START - 1.0,
@@ -101,8 +115,7 @@ fn simulate(v: &VehicleSpec, speed: f64, dt: f64, coupling: Coupling) -> Run {
         tolerance: 1e-12,
         ..SimOptions::default()
     };
-    let mut sim =
-        Simulation::new(train, Some(Box::new(stepper)), None, opts, vec![mid, body]).unwrap();
+    let mut sim = Simulation::new(train, Some(stepper), None, opts, vec![mid, body]).unwrap();
     let t_end = (L + 1.0) / speed + 0.4;
     let mut progress = NoProgress;
     sim.run_until(
@@ -356,5 +369,23 @@ fn halving_the_time_step_changes_the_peaks_by_less_than_one_percent() {
     assert!(
         (aa - ab).abs() < 0.01 * ab,
         "body acceleration peak {aa:.5} vs {ab:.5}"
+    );
+}
+
+#[test]
+fn the_explicit_scheme_at_the_source_step_agrees_with_the_implicit_one() {
+    // The source's ABAQUS/Explicit step, 4e-6 s, against Newmark at 1e-4 s.
+    let veh = vehicle(20_000.0, 2_000.0, 2e6, 2e4, 2e9);
+    let e = simulate_with(&veh, 60.0, 4e-6, Coupling::Flexible, Scheme::Explicit);
+    let i = simulate(&veh, 60.0, 1e-4, Coupling::Flexible);
+    let (pe, pi) = (peak_abs(&e.mid), peak_abs(&i.mid));
+    assert!(
+        (pe - pi).abs() < 0.005 * pi,
+        "midspan peak: explicit {pe:.5e}, implicit {pi:.5e}"
+    );
+    let (ae, ai) = (peak_abs(&e.body_acc), peak_abs(&i.body_acc));
+    assert!(
+        (ae - ai).abs() < 0.02 * ai,
+        "body acceleration peak: explicit {ae:.5}, implicit {ai:.5}"
     );
 }

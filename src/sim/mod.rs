@@ -30,5 +30,5 @@ pub use simulation::RunStats;
 pub use channels::{ChannelDef, ChannelSource, FrameQuantity};
 pub use curving::Curving;
 pub use error::SimError;
-pub use options::{Coupling, SimOptions};
+pub use options::{Coupling, Scheme, SimOptions};
 pub use simulation::{Simulation, StepInfo};

@@ -14,8 +14,20 @@ pub enum Coupling {
     MovingForce,
 }
 
+/// Time integration of both subsystems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Scheme {
+    /// Newmark average acceleration (implicit, unconditionally stable): the default.
+    #[default]
+    Implicit,
+    /// Central differences (explicit, as the source's ABAQUS/Explicit at 4e-6 s).
+    Explicit,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SimOptions {
+    /// Implicit or explicit time integration (the viaduct stepper must match).
+    pub scheme: Scheme,
     /// Time step, s.
     pub dt: f64,
     /// Train speed, m/s.
@@ -39,6 +51,7 @@ pub struct SimOptions {
 impl Default for SimOptions {
     fn default() -> Self {
         SimOptions {
+            scheme: Scheme::Implicit,
             dt: 1e-4,
             speed: 0.0,
             accel: 0.0,

@@ -107,7 +107,10 @@ impl Simulation {
         if opts.coupling != Coupling::Rigid && viaduct.is_none() {
             return Err(SimError::Setup("this coupling needs a viaduct".into()));
         }
-        train.set_time_step(opts.dt)?;
+        match opts.scheme {
+            super::options::Scheme::Implicit => train.set_time_step(opts.dt)?,
+            super::options::Scheme::Explicit => train.set_explicit_time_step(opts.dt)?,
+        }
         let np = train.n_poles();
         let mut recorder = Recorder::new("run");
         for c in &channels {

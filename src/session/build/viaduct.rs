@@ -132,8 +132,18 @@ pub fn build(o: &Object, route: &dyn Alignment) -> Result<Arc<Viaduct>, CommandE
 }
 
 /// The time stepper the object asks for (modal with its cut-off, or direct).
-pub fn stepper(o: &Object, v: Arc<Viaduct>, dt: f64) -> Result<Box<dyn Stepper>, CommandError> {
+pub fn stepper(
+    o: &Object,
+    v: Arc<Viaduct>,
+    dt: f64,
+    scheme: crate::sim::Scheme,
+) -> Result<Box<dyn Stepper>, CommandError> {
     let step = StepOptions::new(dt);
+    if scheme == crate::sim::Scheme::Explicit {
+        let cd = crate::viaduct::central_difference::CentralDifference::new(v, step)
+            .map_err(|e| err(o, e))?;
+        return Ok(Box::new(cd));
+    }
     Ok(match o.word("method").as_deref() {
         Some("direct") => Box::new(DirectNewmark::new(v, step).map_err(|e| err(o, e))?),
         _ => {

@@ -147,15 +147,20 @@ fn build_run(model: &Model, settle: bool) -> Result<ActiveRun, CommandError> {
         Some("moving-force") => Coupling::MovingForce,
         _ => Coupling::Flexible,
     };
-    if sget("method")
+    let scheme = match sget("method")
         .and_then(|v| v.as_word().map(str::to_string))
-        .is_some_and(|m| m != "newmark")
+        .as_deref()
     {
-        return Err(CommandError::new(
-            "only method=newmark is available in this version of the coupled solver",
-        )
-        .hint("solver method=newmark"));
-    }
+        Some("central") => crate::sim::Scheme::Explicit,
+        Some("hht") => {
+            return Err(
+                CommandError::new("method=hht is not available yet in the coupled solver").hint(
+                    "solver method=newmark (implicit) or method=central (explicit, dt ≈ 4e-6 s)",
+                ),
+            )
+        }
+        _ => crate::sim::Scheme::Implicit,
+    };
     let train = build::train::build(model, t_obj)?;
     let cars = t_obj.value("cars").and_then(|v| v.as_f64()).unwrap_or(5.0) as usize;
     let v = t_obj.f64("speed").unwrap_or(0.0);
@@ -207,6 +212,7 @@ fn build_run(model: &Model, settle: bool) -> Result<ActiveRun, CommandError> {
     };
     let dt = sf("dt", 1e-4);
     let opts = SimOptions {
+        scheme,
         dt,
         speed: v,
         accel,
@@ -222,7 +228,7 @@ fn build_run(model: &Model, settle: bool) -> Result<ActiveRun, CommandError> {
         None => None,
     };
     let stepper = match (viaduct_obj, &viaduct) {
-        (Some(o), Some(vd)) => Some(build::viaduct::stepper(o, vd.clone(), dt)?),
+        (Some(o), Some(vd)) => Some(build::viaduct::stepper(o, vd.clone(), dt, scheme)?),
         _ => None,
     };
     let irregularity = match model.active(Kind::Irregularity) {
