@@ -56,9 +56,9 @@ const fn len(name: &'static str, def: f64, help: &'static str) -> KeySpec {
 const VEHICLE_KEYS: &[KeySpec] = &[
     choice(
         "type",
-        &["sml"],
+        VEHICLE_TYPES,
         Def::Word("sml"),
-        "vehicle family: sml (Transrapid, Shanghai Maglev Line)",
+        "vehicle family: sml (Transrapid, Shanghai Maglev Line), the small teaching models, or custom (body, spring, magnet and contact clauses)",
     ),
     m("m_c", 39000.0, "car body mass"),
     j("j_c_roll", 64600.0, "car body roll inertia"),
@@ -128,8 +128,214 @@ const VEHICLE_KEYS: &[KeySpec] = &[
         Def::Num(24.768),
         1.0,
         200.0,
-        "vehicle length (8 magnet lengths)",
+        "vehicle length (8 magnet lengths); the spacing of the cars of a train",
     ),
+    // Keys of the small models (type=single-pole|quarter-car|four-magnet|sprung-mass);
+    // their defaults depend on the type and are listed in the help of each key.
+    num("mass", M, "kg", Def::None, 0.0, INF, "single-pole: magnet mass (default: one pole's nominal force / g)"),
+    num("m_body", M, "kg", Def::None, 0.0, INF, "car body mass (quarter-car 2800 kg, four-magnet 20 t, sprung-mass 10 t)"),
+    num("j_body_pitch", J, "kg*m^2", Def::None, 0.0, INF, "four-magnet: car body pitch inertia (default 5e5 kg*m^2)"),
+    num("m_magnet", M, "kg", Def::None, 0.0, INF, "magnet mass (quarter-car, four-magnet: 603 kg)"),
+    num("j_magnet_pitch", J, "kg*m^2", Def::None, 0.0, INF, "four-magnet: magnet pitch inertia (default 434 kg*m^2)"),
+    num("m_wheel", M, "kg", Def::None, 0.0, INF, "sprung-mass: unsprung (wheel) mass (default 1 t)"),
+    num("k", K, "N/m", Def::None, 0.0, INF, "suspension stiffness (quarter-car 2e5, four-magnet 2e7 per connection, sprung-mass 1e6 N/m)"),
+    num("c", C, "N*s/m", Def::None, 0.0, INF, "suspension damping (quarter-car, four-magnet 5000, sprung-mass 1e4 N*s/m)"),
+    num("k_contact", K, "N/m", Def::None, 0.0, INF, "sprung-mass: linear wheel-rail contact stiffness (default 1e9 N/m)"),
+    KeySpec { name: "poles", ty: KeyType::Int { min: 1, max: 1000 }, default: Def::None, unit: "", help: "quarter-car: poles of the magnet (default 12)" },
+    num("magnet_pitch", L, "m", Def::None, 0.0, INF, "four-magnet: magnet centre spacing (default 3.096 m)"),
+    num("corbel", L, "m", Def::None, 0.0, INF, "four-magnet: connection offset from the magnet centre (default 1.3 m)"),
+];
+
+/// The vehicle families `type=` accepts.
+pub const VEHICLE_TYPES: &[&str] = &[
+    "sml",
+    "single-pole",
+    "quarter-car",
+    "four-magnet",
+    "sprung-mass",
+    "custom",
+];
+
+const P3: Option<usize> = Some(3);
+const BODY_KEYS: &[KeySpec] = &[
+    KeySpec { name: "name", ty: KeyType::Text, default: Def::None, unit: "", help: "body name (unique in the vehicle; 'ground' is the fixed support)" },
+    num("mass", M, "kg", Def::None, 0.0, INF, "mass"),
+    KeySpec { name: "inertia", ty: KeyType::NumberList { dims: J, len: P3 }, default: Def::None, unit: "kg*m^2", help: "principal inertias [roll, pitch, yaw] (default 0)" },
+    KeySpec { name: "at", ty: KeyType::NumberList { dims: L, len: P3 }, default: Def::None, unit: "m", help: "centre of mass [x, y, z] in the vehicle frame (default [0, 0, 0])" },
+    KeySpec { name: "dofs", ty: KeyType::Text, default: Def::Word("z"), unit: "", help: "its degrees of freedom among y z roll pitch yaw: a word or a quoted list, dofs=z or dofs=\"z pitch\"" },
+    choice("group", &["car", "bogie", "frame", "rocker", "lev_magnet", "guid_magnet", "wheel", "other"], Def::None, "what it is, for channels and mode names (default: car for the first body; a body carrying magnets is a magnet, one with a contact a wheel)"),
+    KeySpec { name: "follows", ty: KeyType::Text, default: Def::None, unit: "", help: "master body (defined earlier): the DOFs not listed follow it rigidly (a hinge)" },
+];
+const KROT_C: &[Dim] = &[Dim([2, 1, -1, 0, -1])];
+const SPRING_DIMS_K: &[Dim] = &[Dim::STIFFNESS, Dim([2, 1, -2, 0, -1])];
+const SPRING_DIMS_C: &[Dim] = &[Dim::DAMPING, KROT_C[0]];
+const SPRING_KEYS: &[KeySpec] = &[
+    KeySpec {
+        name: "a",
+        ty: KeyType::Text,
+        default: Def::None,
+        unit: "",
+        help: "first body (or ground)",
+    },
+    KeySpec {
+        name: "b",
+        ty: KeyType::Text,
+        default: Def::None,
+        unit: "",
+        help: "second body (or ground); elongation = motion of b - motion of a",
+    },
+    num(
+        "k",
+        SPRING_DIMS_K,
+        "N/m",
+        Def::None,
+        0.0,
+        INF,
+        "stiffness (N*m/rad for dir=roll|pitch|yaw)",
+    ),
+    num(
+        "c",
+        SPRING_DIMS_C,
+        "N*s/m",
+        Def::Num(0.0),
+        0.0,
+        INF,
+        "damping (N*m*s/rad for rotations)",
+    ),
+    choice(
+        "dir",
+        &["x", "y", "z", "roll", "pitch", "yaw"],
+        Def::Word("z"),
+        "direction of a translational spring, or the axis of a rotational one",
+    ),
+    KeySpec {
+        name: "at",
+        ty: KeyType::NumberList { dims: L, len: P3 },
+        default: Def::None,
+        unit: "m",
+        help: "attachment point [x, y, z] on both bodies (default: midway between them)",
+    },
+];
+const MAGNET_KEYS: &[KeySpec] = &[
+    KeySpec {
+        name: "body",
+        ty: KeyType::Text,
+        default: Def::None,
+        unit: "",
+        help: "body carrying the magnet",
+    },
+    choice(
+        "kind",
+        &["lev", "guid"],
+        Def::Word("lev"),
+        "levitation (force up) or guidance (lateral)",
+    ),
+    KeySpec {
+        name: "poles",
+        ty: KeyType::Int { min: 1, max: 1000 },
+        default: Def::Int(12),
+        unit: "",
+        help: "number of poles",
+    },
+    num(
+        "pitch",
+        L,
+        "m",
+        Def::Num(0.258),
+        0.0,
+        INF,
+        "pole pitch (poles centred on the magnet centre)",
+    ),
+    KeySpec {
+        name: "at",
+        ty: KeyType::NumberList { dims: L, len: P3 },
+        default: Def::None,
+        unit: "m",
+        help: "magnet centre [x, y, z] (default: the body's position)",
+    },
+    choice(
+        "side",
+        &["left", "right"],
+        Def::Word("left"),
+        "side of the track",
+    ),
+    num(
+        "size",
+        ONE,
+        "",
+        Def::Num(1.0),
+        0.0,
+        INF,
+        "pole size relative to a standard pole (scales K0, R0 and gains)",
+    ),
+];
+const CONTACT_KEYS: &[KeySpec] = &[
+    KeySpec {
+        name: "body",
+        ty: KeyType::Text,
+        default: Def::None,
+        unit: "",
+        help: "body in contact with the rail",
+    },
+    num(
+        "k",
+        K,
+        "N/m",
+        Def::None,
+        0.0,
+        INF,
+        "contact stiffness (linearised Hertz)",
+    ),
+    num("c", C, "N*s/m", Def::Num(0.0), 0.0, INF, "contact damping"),
+    choice(
+        "dir",
+        &["vertical", "lateral"],
+        Def::Word("vertical"),
+        "direction of the contact force",
+    ),
+    KeySpec {
+        name: "at",
+        ty: KeyType::NumberList { dims: L, len: P3 },
+        default: Def::None,
+        unit: "m",
+        help: "contact point [x, y, z] (default: the body's position)",
+    },
+    choice("side", &["left", "right"], Def::Word("left"), "rail"),
+];
+
+const VEHICLE_CLAUSES: &[ClauseSpec] = &[
+    ClauseSpec {
+        name: "body",
+        positional: &["name"],
+        keys: BODY_KEYS,
+        noise: &[],
+        required: &["name", "mass"],
+        help: "a rigid body: body NAME mass=M [inertia=[Jx, Jy, Jz]] [at=[x, y, z]] dofs=z|\"z pitch\" [group=…] [follows=BODY]",
+    },
+    ClauseSpec {
+        name: "spring",
+        positional: &["a", "b"],
+        keys: SPRING_KEYS,
+        noise: &["to"],
+        required: &["a", "b", "k"],
+        help: "a spring-damper: spring A B k=K [c=C] [dir=z] [at=[x, y, z]] (A or B may be ground)",
+    },
+    ClauseSpec {
+        name: "magnet",
+        positional: &["body", "kind"],
+        keys: MAGNET_KEYS,
+        noise: &[],
+        required: &["body"],
+        help: "an electromagnet: magnet BODY lev|guid [poles=12] [pitch=0.258 m] [at=[x, y, z]] [side=left]",
+    },
+    ClauseSpec {
+        name: "contact",
+        positional: &["body"],
+        keys: CONTACT_KEYS,
+        noise: &[],
+        required: &["body", "k"],
+        help: "a wheel-rail contact point: contact BODY k=K [c=C] [dir=vertical] [at=[x, y, z]]",
+    },
 ];
 
 const CONTROLLER_KEYS: &[KeySpec] = &[
@@ -584,11 +790,11 @@ const SIGNAL_KEYS: &[KeySpec] = &[
 pub static KINDS: &[KindSpec] = &[
     KindSpec {
         kind: Kind::Vehicle,
-        help: "a vehicle (car): bodies, suspension and magnets",
-        example: "vehicle V2 type=sml m_c=42 t",
-        positional: &["type"],
+        help: "a vehicle (car): bodies, suspension and magnets; type=sml, a small model (single-pole, quarter-car, four-magnet, sprung-mass) with its keys, or type=custom described body by body in comma-separated clauses. Channels of a non-SML train: car[k] is car k's body of group car (else its first body), magnet[m].lev.left (guid, right) its magnets counted from 1 along the train; probe them before a run",
+        example: "vehicle Q type=custom body car mass=2800 kg at=[0 m, 0 m, 1 m] dofs=z, body mag mass=603 kg dofs=z, spring mag car k=2e5 N/m c=5000 N*s/m, magnet mag lev poles=12",
+        positional: &[],
         keys: VEHICLE_KEYS,
-        clauses: &[],
+        clauses: VEHICLE_CLAUSES,
     },
     KindSpec {
         kind: Kind::Controller,

@@ -183,7 +183,8 @@ fn fill_sections(
         }
     }
     finish(current, obj)?;
-    if obj.sections.is_empty() {
+    // Routes are nothing but sections; a vehicle's clauses are optional (type=custom).
+    if obj.sections.is_empty() && spec.kind == Kind::Route {
         return Err(
             CommandError::new(format!("a {} needs at least one section", spec.kind))
                 .hint(format!("e.g. {}", spec.example)),

@@ -2,8 +2,14 @@
 
 use crate::lang::CommandError;
 use crate::model::{Model, Object};
+use crate::track::alignment::Side;
 use crate::train::control::{ControlMode, ControllerSpec};
 use crate::train::magnet::ElectromagnetSpec;
+use crate::train::multibody::{
+    BodySpec, ContactDirection, ContactSpec, Dof, MagnetKind, MagnetSpec, PointRef, SpringKind,
+    SpringSpec, VehicleSpec, GROUND,
+};
+use crate::train::presets::{self, FourMagnetCar};
 use crate::train::sml::{sml_train, SmlParams};
 use crate::train::train::{ForceModel, MagnetSystemSpec, Train};
 
@@ -94,10 +100,455 @@ pub fn magnet_system(c: Option<&Object>) -> Result<MagnetSystemSpec, CommandErro
 
 /// Build the train an object describes.
 pub fn build(model: &Model, t: &Object) -> Result<Train, CommandError> {
-    let cars = t.value("cars").and_then(|v| v.as_f64()).unwrap_or(5.0) as usize;
-    let vehicle = t.word("vehicle").and_then(|n| model.get(&n));
-    let params = vehicle.map(sml_params).unwrap_or_default();
     let controller = t.word("controller").and_then(|n| model.get(&n));
     let spec = magnet_system(controller)?;
-    Train::build(&sml_train(cars, &params), &spec).map_err(|e| err(t, e))
+    let vehicle = train_vehicle(model, t, &spec)?;
+    Train::build(&vehicle, &spec).map_err(|e| err(t, e))
+}
+
+/// The multibody description of a train object's whole train: its vehicle (an object, or
+/// the SML default) repeated `cars` times, named for the channels (see [`name_cars`]).
+pub fn train_vehicle(
+    model: &Model,
+    t: &Object,
+    magnets: &MagnetSystemSpec,
+) -> Result<VehicleSpec, CommandError> {
+    let cars = t.value("cars").and_then(|v| v.as_f64()).unwrap_or(5.0) as usize;
+    let Some(v) = t.word("vehicle").and_then(|n| model.get(&n)) else {
+        return Ok(sml_train(cars, &SmlParams::default()));
+    };
+    if v.word("type").as_deref().unwrap_or("sml") == "sml" {
+        check_keys(v, "sml")?;
+        return Ok(sml_train(cars, &sml_params(v)));
+    }
+    let one = vehicle_spec(v, magnets)?;
+    Ok(name_cars(&one, cars, v.f64("length").unwrap_or(24.768)))
+}
+
+/// Keys each vehicle type reads (besides `type`); `length` spaces the cars of every type.
+fn type_keys(ty: &str) -> &'static [&'static str] {
+    match ty {
+        "sml" => &[
+            "m_c",
+            "j_c_roll",
+            "j_c_pitch",
+            "j_c_yaw",
+            "m_b",
+            "j_b_roll",
+            "j_b_pitch",
+            "j_b_yaw",
+            "m_t",
+            "j_t_roll",
+            "m_s",
+            "j_s_pitch",
+            "m_g",
+            "j_g_yaw",
+            "k_ctz",
+            "c_ctz",
+            "k_cty",
+            "c_cty",
+            "k_ttz",
+            "k_az",
+            "k_bb",
+            "k_bsz",
+            "c_bsz",
+            "k_bgy",
+            "c_bgy",
+            "h_c",
+            "v_c",
+            "h_b",
+            "pole_pitch",
+            "length",
+        ],
+        "single-pole" => &["mass", "length"],
+        "quarter-car" => &["m_body", "m_magnet", "k", "c", "poles", "length"],
+        "four-magnet" => &[
+            "m_body",
+            "j_body_pitch",
+            "m_magnet",
+            "j_magnet_pitch",
+            "k",
+            "c",
+            "magnet_pitch",
+            "corbel",
+            "length",
+        ],
+        "sprung-mass" => &["m_body", "m_wheel", "k", "c", "k_contact", "length"],
+        _ => &["length"],
+    }
+}
+
+/// Refuse keys (and clauses) that the vehicle's type does not read, rather than ignore them.
+pub fn check_keys(v: &Object, ty: &str) -> Result<(), CommandError> {
+    let keys = type_keys(ty);
+    if let Some(k) = v
+        .params
+        .keys()
+        .find(|k| k.as_str() != "type" && !keys.contains(&k.as_str()))
+    {
+        return Err(CommandError::new(format!(
+            "vehicle {}: key '{k}' does not apply to type={ty}",
+            v.name
+        ))
+        .hint(format!("type={ty} reads: {}", keys.join(", "))));
+    }
+    if ty != "custom" && !v.sections.is_empty() {
+        return Err(CommandError::new(format!(
+            "vehicle {}: body, spring, magnet and contact clauses need type=custom (it is type={ty})",
+            v.name
+        ))
+        .hint(format!("vehicle {} type=custom body …, spring …", v.name)));
+    }
+    Ok(())
+}
+
+/// One vehicle of a non-SML type as a multibody description (user body names).
+pub fn vehicle_spec(v: &Object, magnets: &MagnetSystemSpec) -> Result<VehicleSpec, CommandError> {
+    let ty = v.word("type").unwrap_or_else(|| "sml".into());
+    check_keys(v, &ty)?;
+    let f = |k: &str, d: f64| v.f64(k).unwrap_or(d);
+    let spec = match ty.as_str() {
+        "single-pole" => {
+            let g = crate::train::multibody::spec::standard_gravity();
+            presets::single_pole(f("mass", magnets.electromagnet.nominal_force / g))
+        }
+        "quarter-car" => presets::quarter_car(
+            f("m_body", 2800.0),
+            f("m_magnet", 603.0),
+            f("k", 2e5),
+            f("c", 5000.0),
+            f("poles", 12.0) as usize,
+        ),
+        "four-magnet" => {
+            let d = FourMagnetCar::default();
+            presets::car_with_four_magnets(&FourMagnetCar {
+                car_mass: f("m_body", d.car_mass),
+                car_pitch_inertia: f("j_body_pitch", d.car_pitch_inertia),
+                magnet_mass: f("m_magnet", d.magnet_mass),
+                magnet_pitch_inertia: f("j_magnet_pitch", d.magnet_pitch_inertia),
+                stiffness: f("k", d.stiffness),
+                damping: f("c", d.damping),
+                magnet_pitch: f("magnet_pitch", d.magnet_pitch),
+                corbel: f("corbel", d.corbel),
+            })
+        }
+        "sprung-mass" => presets::sprung_mass(
+            f("m_body", 10000.0),
+            f("m_wheel", 1000.0),
+            f("k", 1e6),
+            f("c", 1e4),
+            f("k_contact", 1e9),
+        ),
+        "custom" => custom_vehicle(v)?,
+        other => return Err(err(v, format!("unknown vehicle type '{other}'"))),
+    };
+    Ok(spec)
+}
+
+/// A clause's error: names the vehicle, the clause number (as `show` lists it) and kind.
+fn clause_err(v: &Object, i: usize, msg: impl std::fmt::Display) -> CommandError {
+    CommandError::new(format!(
+        "vehicle {} [{}] {}: {msg}",
+        v.name,
+        i + 1,
+        v.sections[i].clause
+    ))
+    .hint(format!(
+        "show {} lists its clauses; set {}[{}] key=… changes one",
+        v.name,
+        v.name,
+        i + 1
+    ))
+}
+
+type Params = indexmap::IndexMap<String, crate::model::Param>;
+
+fn text(p: &Params, k: &str) -> Option<String> {
+    p.get(k).and_then(|x| x.value.as_word().map(str::to_string))
+}
+fn number(p: &Params, k: &str) -> Option<f64> {
+    p.get(k).and_then(|x| x.value.as_f64())
+}
+fn triple(p: &Params, k: &str) -> Option<[f64; 3]> {
+    match p.get(k).map(|x| &x.value) {
+        Some(crate::model::ParamValue::List(l)) if l.len() == 3 => {
+            let v: Vec<f64> = l.iter().filter_map(|x| x.as_f64()).collect();
+            (v.len() == 3).then(|| [v[0], v[1], v[2]])
+        }
+        _ => None,
+    }
+}
+fn word_or(p: &Params, k: &str, d: &str) -> String {
+    text(p, k).unwrap_or_else(|| d.to_string())
+}
+
+/// `dofs=z` or `dofs="y z roll"` → DOFs.
+fn parse_dofs(s: &str) -> Result<Vec<Dof>, String> {
+    s.split(|c: char| c.is_whitespace() || c == ',' || c == '+')
+        .filter(|w| !w.is_empty())
+        .map(|w| {
+            Dof::ALL
+                .into_iter()
+                .find(|d| d.name() == w)
+                .ok_or_else(|| format!("unknown DOF '{w}' (DOFs: y z roll pitch yaw)"))
+        })
+        .collect()
+}
+
+/// A `type=custom` vehicle from its body, spring, magnet and contact clauses.
+fn custom_vehicle(v: &Object) -> Result<VehicleSpec, CommandError> {
+    let mut spec = VehicleSpec {
+        name: v.name.clone(),
+        bodies: Vec::new(),
+        springs: Vec::new(),
+        magnets: Vec::new(),
+        contacts: Vec::new(),
+        gravity: crate::train::multibody::spec::standard_gravity(),
+    };
+    let mut groups: Vec<Option<String>> = Vec::new();
+    for (i, sec) in v.sections.iter().enumerate() {
+        let p = &sec.params;
+        let e = |m: String| clause_err(v, i, m);
+        match sec.clause.as_str() {
+            "body" => {
+                let name = text(p, "name").unwrap_or_default();
+                if name == GROUND || spec.bodies.iter().any(|b| b.name == name) {
+                    return Err(e(format!("the name '{name}' is taken")));
+                }
+                let dofs = parse_dofs(&word_or(p, "dofs", "z")).map_err(e)?;
+                if let Some(m) = text(p, "follows") {
+                    if !spec.bodies.iter().any(|b| b.name == m) {
+                        return Err(e(format!(
+                            "follows '{m}', which is not a body defined before it"
+                        )));
+                    }
+                }
+                spec.bodies.push(BodySpec {
+                    name,
+                    group: String::new(),
+                    mass: number(p, "mass").unwrap_or(0.0),
+                    inertia: triple(p, "inertia").unwrap_or([0.0; 3]),
+                    position: triple(p, "at").unwrap_or([0.0; 3]),
+                    dofs,
+                    follows: text(p, "follows"),
+                });
+                groups.push(text(p, "group"));
+            }
+            "spring" | "magnet" | "contact" => {}
+            other => return Err(e(format!("unknown clause '{other}'"))),
+        }
+    }
+    if spec.bodies.is_empty() {
+        return Err(err(v, "a custom vehicle needs at least one body clause")
+            .hint("e.g. vehicle M type=custom body magnet mass=286 kg dofs=z, magnet magnet lev poles=1"));
+    }
+    let names: Vec<String> = spec.bodies.iter().map(|b| b.name.clone()).collect();
+    let position = |i: usize, n: &str| -> Result<[f64; 3], CommandError> {
+        if n == GROUND {
+            return Ok([f64::NAN; 3]);
+        }
+        spec.bodies
+            .iter()
+            .find(|b| b.name == n)
+            .map(|b| b.position)
+            .ok_or_else(|| {
+                clause_err(v, i, format!("no body '{n}'")).hint(crate::lang::suggest::hint(
+                    n,
+                    "bodies",
+                    &names.iter().map(String::as_str).collect::<Vec<_>>(),
+                ))
+            })
+    };
+    let mut springs = Vec::new();
+    let mut mags = Vec::new();
+    let mut contacts = Vec::new();
+    for (i, sec) in v.sections.iter().enumerate() {
+        let p = &sec.params;
+        match sec.clause.as_str() {
+            "spring" => {
+                let (a, b) = (word_or(p, "a", ""), word_or(p, "b", ""));
+                let (pa, pb) = (position(i, &a)?, position(i, &b)?);
+                if a == b {
+                    return Err(clause_err(v, i, "a spring joins two different bodies"));
+                }
+                let mid = |k: usize| match (pa[k].is_nan(), pb[k].is_nan()) {
+                    (true, _) => pb[k],
+                    (_, true) => pa[k],
+                    _ => 0.5 * (pa[k] + pb[k]),
+                };
+                let at = triple(p, "at").unwrap_or([mid(0), mid(1), mid(2)]);
+                let kind = match word_or(p, "dir", "z").as_str() {
+                    "x" => SpringKind::Translational {
+                        direction: [1.0, 0.0, 0.0],
+                    },
+                    "y" => SpringKind::Translational {
+                        direction: [0.0, 1.0, 0.0],
+                    },
+                    "z" => SpringKind::Translational {
+                        direction: [0.0, 0.0, 1.0],
+                    },
+                    axis => SpringKind::Rotational {
+                        axis: parse_dofs(axis).map_err(|m| clause_err(v, i, m))?[0],
+                    },
+                };
+                springs.push(SpringSpec {
+                    name: format!("spring{}", springs.len() + 1),
+                    a: PointRef { body: a, at },
+                    b: PointRef { body: b, at },
+                    kind,
+                    stiffness: number(p, "k").unwrap_or(0.0),
+                    damping: number(p, "c").unwrap_or(0.0),
+                });
+            }
+            "magnet" => {
+                let body = word_or(p, "body", "");
+                let pos = position(i, &body)?;
+                if body == GROUND {
+                    return Err(clause_err(v, i, "a magnet sits on a body, not the ground"));
+                }
+                let poles = number(p, "poles").unwrap_or(12.0) as usize;
+                let kind = if word_or(p, "kind", "lev") == "guid" {
+                    MagnetKind::Guidance
+                } else {
+                    MagnetKind::Levitation
+                };
+                mags.push(MagnetSpec {
+                    name: format!("magnet{}", mags.len() + 1),
+                    body,
+                    kind,
+                    side: side(p),
+                    centre: triple(p, "at").unwrap_or(pos),
+                    pole_offsets: crate::train::sml::pole_offsets(
+                        poles,
+                        number(p, "pitch").unwrap_or(0.258),
+                    ),
+                    pole_size: number(p, "size").unwrap_or(1.0),
+                });
+            }
+            "contact" => {
+                let body = word_or(p, "body", "");
+                let pos = position(i, &body)?;
+                if body == GROUND {
+                    return Err(clause_err(v, i, "a contact sits on a body, not the ground"));
+                }
+                contacts.push(ContactSpec {
+                    name: format!("contact{}", contacts.len() + 1),
+                    body,
+                    side: side(p),
+                    at: triple(p, "at").unwrap_or(pos),
+                    direction: if word_or(p, "dir", "vertical") == "lateral" {
+                        ContactDirection::Lateral
+                    } else {
+                        ContactDirection::Vertical
+                    },
+                    stiffness: number(p, "k").unwrap_or(0.0),
+                    damping: number(p, "c").unwrap_or(0.0),
+                });
+            }
+            _ => {}
+        }
+    }
+    // Groups: explicit, else the first body is the car, magnet and wheel bodies by use.
+    for (k, b) in spec.bodies.iter_mut().enumerate() {
+        b.group = groups[k].clone().unwrap_or_else(|| {
+            if let Some(m) = mags.iter().find(|m| m.body == b.name) {
+                match m.kind {
+                    MagnetKind::Levitation => "lev_magnet".into(),
+                    MagnetKind::Guidance => "guid_magnet".into(),
+                }
+            } else if k == 0 {
+                "car".into()
+            } else if contacts.iter().any(|c| c.body == b.name) {
+                "wheel".into()
+            } else {
+                "other".into()
+            }
+        });
+    }
+    spec.springs = springs;
+    spec.magnets = mags;
+    spec.contacts = contacts;
+    Ok(spec)
+}
+
+fn side(p: &Params) -> Side {
+    if word_or(p, "side", "left") == "right" {
+        Side::Right
+    } else {
+        Side::Left
+    }
+}
+
+/// A train of `cars` copies of one vehicle, `spacing` apart, named for the channels:
+/// the car body of car k (its body of group car, else its first body) is `car{k}`;
+/// magnets are `lev.left.{m}` (`guid`, `right`) counted along the train from 1, and a
+/// body carrying exactly one magnet takes the magnet's name (so `magnet[m].lev.left.uz`
+/// is that body); every other body is `car{k}.{name}`.
+pub fn name_cars(one: &VehicleSpec, cars: usize, spacing: f64) -> VehicleSpec {
+    let mut out = one.repeat(cars, spacing);
+    out.name = format!("{}x{cars}", one.name);
+    let car_body = one
+        .bodies
+        .iter()
+        .find(|b| b.group == "car")
+        .or(one.bodies.first())
+        .map(|b| b.name.clone())
+        .unwrap_or_default();
+    let mut counters: std::collections::HashMap<(bool, bool), usize> = Default::default();
+    let mut body_map: std::collections::HashMap<String, String> = Default::default();
+    for k in 1..=cars {
+        let pre = |n: &str| format!("v{k}.{n}");
+        for m in out
+            .magnets
+            .iter_mut()
+            .filter(|m| m.name.starts_with(&pre("")))
+        {
+            let key = (m.kind == MagnetKind::Levitation, m.side == Side::Left);
+            let n = counters.entry(key).or_insert(0);
+            *n += 1;
+            m.name = format!(
+                "{}.{}.{n}",
+                if key.0 { "lev" } else { "guid" },
+                if key.1 { "left" } else { "right" }
+            );
+        }
+        for b in &one.bodies {
+            let new = if b.name == car_body {
+                format!("car{k}")
+            } else {
+                let carried: Vec<&MagnetSpec> = out
+                    .magnets
+                    .iter()
+                    .filter(|m| m.body == pre(&b.name))
+                    .collect();
+                match carried.as_slice() {
+                    [m] => m.name.clone(),
+                    _ => format!("car{k}.{}", b.name),
+                }
+            };
+            body_map.insert(pre(&b.name), new);
+        }
+    }
+    let rename = |n: &mut String| {
+        if let Some(new) = body_map.get(n.as_str()) {
+            *n = new.clone();
+        }
+    };
+    for b in &mut out.bodies {
+        rename(&mut b.name);
+        if let Some(f) = b.follows.as_mut() {
+            rename(f);
+        }
+    }
+    for s in &mut out.springs {
+        rename(&mut s.a.body);
+        rename(&mut s.b.body);
+    }
+    for m in &mut out.magnets {
+        rename(&mut m.body);
+    }
+    for c in &mut out.contacts {
+        rename(&mut c.body);
+    }
+    out
 }
