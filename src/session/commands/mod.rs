@@ -8,6 +8,7 @@ mod plotting;
 mod query;
 pub mod run;
 mod signal;
+mod sweep;
 mod track;
 
 pub use args::Args;
@@ -146,7 +147,8 @@ pub static CORE: &[CommandSpec] = &[
 ];
 
 /// Every command table.
-pub static GROUPS: &[&[CommandSpec]] = &[CORE, track::SPECS, run::SPECS, comfort::SPECS];
+pub static GROUPS: &[&[CommandSpec]] =
+    &[CORE, track::SPECS, run::SPECS, comfort::SPECS, sweep::SPECS];
 
 /// Every command, in table order.
 pub fn all() -> impl Iterator<Item = &'static CommandSpec> {

@@ -1,0 +1,193 @@
+//! `sweep` (issue 7 part 4): one run per value on a copy of the model, the outputs in
+//! value order, equal to the single runs, deterministic, shardable and mergeable; and the
+//! physics of the study it is built for (Frýba's dynamic amplification of a moving force).
+
+use guideway::session::{OutLine, Session};
+
+fn run(s: &mut Session, text: &str) -> Vec<String> {
+    let mut lines = Vec::new();
+    s.run_script(text, "test.gw", &mut |l| {
+        if let OutLine::Result(r) = l {
+            lines.push(r.clone())
+        }
+    })
+    .unwrap_or_else(|d| panic!("{d}"));
+    lines
+}
+
+fn fails(s: &mut Session, text: &str) -> String {
+    match s.run_script(text, "test.gw", &mut |_| {}) {
+        Ok(()) => panic!("expected an error from {text}"),
+        Err(d) => d.to_string(),
+    }
+}
+
+fn value(lines: &[String], name: &str) -> f64 {
+    let l = lines
+        .iter()
+        .find(|l| l.starts_with(&format!("{name} = ")))
+        .unwrap_or_else(|| panic!("no {name} in {lines:?}"));
+    l.split(" = ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+/// A 10 t force (one pole) over a 25 m simply supported Euler-like beam, undamped:
+/// f1 = pi/(2 L^2) sqrt(EI/m) = 3.554 Hz, critical speed 2 f1 L = 177.7 m/s.
+const BEAM: &str = "\
+vehicle P type=single-pole mass=10 t
+controller C pd
+train T vehicle=P cars=1 speed=40 m/s controller=C
+viaduct B spans=1 span=25 m model=simply-supported girder=user mass=10 t/m ei=2e10 N*m^2 zeta=0
+solver coupling=moving-force dt=1e-4 s
+probe girder[1].mid.uz
+";
+
+/// Static midspan deflection P L^3 / (48 EI).
+const W_STATIC: f64 = 10000.0 * 9.81 * 25.0 * 25.0 * 25.0 / (48.0 * 2e10);
+
+fn channel(s: &Session, name: &str) -> Vec<f64> {
+    s.state.channels.get(name).unwrap().series.values.to_vec()
+}
+
+#[test]
+fn each_row_is_the_single_run_and_the_order_is_the_values() {
+    let mut s = Session::new();
+    run(&mut s, BEAM);
+    run(
+        &mut s,
+        "sweep T.speed 60..120 m/s step 30 m/s -> min girder[1].mid.uz, rms girder[1].mid.uz",
+    );
+    let y1 = channel(&s, "sweep.y1");
+    let y2 = channel(&s, "sweep.y2");
+    let x = s
+        .state
+        .channels
+        .get("sweep.y1")
+        .unwrap()
+        .group
+        .time
+        .to_vec();
+    assert_eq!(x, vec![60.0, 90.0, 120.0]);
+    for (k, v) in [60, 90, 120].iter().enumerate() {
+        let mut one = Session::new();
+        run(&mut one, BEAM);
+        let out = run(
+            &mut one,
+            &format!(
+                "set T speed={v} m/s\nrun\nprint min girder[1].mid.uz\nprint rms girder[1].mid.uz"
+            ),
+        );
+        let min = value(&out, "min girder[1].mid.uz"); // printed to 6 digits
+        assert!((y1[k] - min).abs() <= 1e-5 * min.abs(), "{v} m/s");
+        let exact = channel(&one, "girder[1].mid.uz")
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(y1[k], exact, "{v} m/s: the same bits as the single run");
+        let rms = value(&out, "rms girder[1].mid.uz");
+        assert!((y2[k] - rms).abs() <= 1e-5 * rms.abs(), "{v} m/s"); // printed to 6 digits
+    }
+    // The model itself is untouched by the sweep.
+    assert_eq!(s.state.model.get("T").unwrap().f64("speed"), Some(40.0));
+    // Deterministic: the same sweep again gives the same bits.
+    run(
+        &mut s,
+        "sweep T.speed 60..120 m/s step 30 m/s -> min girder[1].mid.uz",
+    );
+    assert_eq!(channel(&s, "sweep.y1"), y1);
+}
+
+#[test]
+fn moving_force_amplification_follows_fryba() {
+    // Undamped modal solution (odd modes 1..9, 0.1 s of free vibration after the exit) at
+    // alpha = v / (2 f1 L) = 0.028 (quasi-static limit) and 0.563 (near the maximum):
+    // DAF = 1.0279 and 1.7262. The finite-element Timoshenko beam is ~1 % more flexible.
+    let mut s = Session::new();
+    run(&mut s, BEAM);
+    run(
+        &mut s,
+        "solver dt=1 ms\nsweep T.speed [5 m/s] -> min girder[1].mid.uz name=slow",
+    );
+    let slow = -channel(&s, "slow.y1")[0] / W_STATIC;
+    assert!(
+        (slow - 1.0279).abs() < 0.02 * 1.0279,
+        "DAF at 5 m/s = {slow}"
+    );
+    run(
+        &mut s,
+        "solver dt=1e-4 s\nsweep T.speed [100 m/s] -> min girder[1].mid.uz name=fast",
+    );
+    let fast = -channel(&s, "fast.y1")[0] / W_STATIC;
+    assert!(
+        (fast - 1.7262).abs() < 0.02 * 1.7262,
+        "DAF at 100 m/s = {fast}"
+    );
+}
+
+#[test]
+fn shards_merge_back_to_the_whole_sweep() {
+    let dir = std::env::temp_dir().join(format!("gw-sweep-{}", std::process::id()));
+    let p = |n: &str| dir.join(n).display().to_string();
+    let mut s = Session::new();
+    run(&mut s, BEAM);
+    let line = "sweep T.speed 40..100 m/s step 20 m/s -> min girder[1].mid.uz";
+    run(&mut s, &format!("{line} to \"{}\"", p("all.csv")));
+    run(
+        &mut s,
+        &format!("{line} to \"{}\" shard=2 shards=2", p("s2.csv")),
+    );
+    run(
+        &mut s,
+        &format!("{line} to \"{}\" shard=\"1/2\"", p("s1.csv")),
+    );
+    assert_eq!(channel(&s, "sweep.y1").len(), 2);
+    run(
+        &mut s,
+        &format!(
+            "sweep merge \"{}\" \"{}\" to \"{}\"",
+            p("s2.csv"),
+            p("s1.csv"),
+            p("merged.csv")
+        ),
+    );
+    let all = std::fs::read_to_string(p("all.csv")).unwrap();
+    let merged = std::fs::read_to_string(p("merged.csv")).unwrap();
+    assert_eq!(all, merged);
+    assert_eq!(channel(&s, "sweep.y1").len(), 4);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn sweep_errors_are_located() {
+    let mut s = Session::new();
+    run(&mut s, BEAM);
+    let e = fails(
+        &mut s,
+        "sweep T.sped 1..2 m/s step 1 m/s -> max girder[1].mid.uz",
+    );
+    assert!(e.contains("has no key 'sped'"), "{e}");
+    let e = fails(&mut s, "sweep T.speed 1..2 m/s -> max girder[1].mid.uz");
+    assert!(
+        e.contains("needs a step") && e.contains("test.gw:1:15"),
+        "{e}"
+    );
+    let e = fails(
+        &mut s,
+        "sweep T.speed 1..2 m step 1 m -> max girder[1].mid.uz",
+    );
+    assert!(e.contains("'speed' expects"), "{e}");
+    let e = fails(&mut s, "sweep T.speed [50 m/s] -> girder[1].mid.uz");
+    assert!(e.contains("give a statistic"), "{e}");
+    let e = fails(&mut s, "sweep T.speed [50 m/s] -> max girder[9].mid.uz");
+    assert!(e.contains("girder[9]"), "{e}");
+    let e = fails(
+        &mut s,
+        "sweep T.speed [50 m/s] -> max girder[1].mid.uz shard=3 shards=2",
+    );
+    assert!(e.contains("shard"), "{e}");
+}
