@@ -17,7 +17,7 @@ use crate::lang::ast::{Command, Item, Number, Span, Spanned, Value};
 use crate::lang::units::{preferred_unit, Dim};
 use crate::lang::CommandError;
 use crate::model::{spec, KeySpec, Kind, Model, Param};
-use crate::output::{csv, render_panels, write_atomic, Figure, Line};
+use crate::output::{csv, render_panels, write_atomic, Figure, Line, VLine};
 use indexmap::IndexMap;
 use rayon::prelude::*;
 use std::path::Path;
@@ -25,14 +25,14 @@ use std::sync::Arc;
 
 pub static SPECS: &[CommandSpec] = &[CommandSpec {
     name: "sweep",
-    synopsis: "sweep OBJ.KEY VALUES -> [STAT] CHANNEL, … [to \"F.csv\"] [plot=\"F.svg\"] [shard=K shards=N] [name=N] | sweep OBJ KEY=[…] -> … | sweep merge \"A.csv\" \"B.csv\" … to \"F.csv\"",
-    help: "Run the simulation once per value of one key (OBJ.KEY, OBJ[i].KEY for a route section or a vehicle clause, or OBJ KEY=[list]), each on a copy of the model, and collect statistics of channels (max, min, max abs, rms, mean, 'CH at T', with from/to windows). VALUES: a range 50..150 m/s step 10 m/s, a list [rigid, flexible] or one value. Prints a table, keeps the results as channels NAME.y1, NAME.y2 … over the swept value (NAME defaults to sweep: 'expect max sweep.y1 …'), writes a CSV (to \"F.csv\") and a plot of every output (plot=\"F.svg\"). Runs go in parallel; the table is in value order. A run that fails gives NaN and a warning. To split a sweep across machines run the same line with shard=1 shards=4 … shard=4 shards=4 and a CSV file each, then 'sweep merge \"s1.csv\" … \"s4.csv\" to \"all.csv\"'.",
+    synopsis: "sweep OBJ.KEY VALUES -> [STAT] CHANNEL, … [to \"F.csv\"] [plot=\"F.svg\" [mark=V]] [shard=K shards=N] [name=N] | sweep OBJ KEY=[…] -> … | sweep merge \"A.csv\" \"B.csv\" … to \"F.csv\"",
+    help: "Run the simulation once per value of one key (OBJ.KEY, OBJ[i].KEY for a route section or a vehicle clause, or OBJ KEY=[list]), each on a copy of the model, and collect statistics of channels (max, min, max abs, rms, mean, 'CH at T', with from/to windows). VALUES: a range 50..150 m/s step 10 m/s, a list [rigid, flexible] or one value. Prints a table, keeps the results as channels NAME.y1, NAME.y2 … over the swept value (NAME defaults to sweep: 'expect max sweep.y1 …'), writes a CSV (to \"F.csv\") and a plot of every output (plot=\"F.svg\"; mark=[V, …] draws vertical lines at swept values, e.g. a critical speed). Runs go in parallel; the table is in value order. A run that fails gives NaN and a warning. To split a sweep across machines run the same line with shard=1 shards=4 … shard=4 shards=4 and a CSV file each, then 'sweep merge \"s1.csv\" … \"s4.csv\" to \"all.csv\"'.",
     example: "sweep T.speed 50..150 m/s step 10 m/s -> max abs girder[1].mid.uz to \"results/daf.csv\"",
     run: sweep,
 }];
 
 /// Options of a sweep line (key=value pairs that are not the swept key).
-const OPTIONS: &[&str] = &["shard", "shards", "name", "plot"];
+const OPTIONS: &[&str] = &["shard", "shards", "name", "plot", "mark"];
 
 /// The key being swept and where it lives.
 struct Target {
@@ -398,6 +398,10 @@ pub fn sweep(
         None => "sweep".to_string(),
     };
     let plot_path = options.get("plot").map(|v| path_of(v)).transpose()?;
+    let marks = match options.get("mark") {
+        Some(v) => marks(v)?,
+        None => Vec::new(),
+    };
     let range = match options.get("shard") {
         Some(v) => shard(v, options.get("shards").copied(), all.len())?,
         None => 0..all.len(),
@@ -477,7 +481,14 @@ pub fn sweep(
         x,
         rows,
     };
-    finish(s, &table, csv_path.as_deref(), plot_path.as_deref(), out)
+    finish(
+        s,
+        &table,
+        csv_path.as_deref(),
+        plot_path.as_deref(),
+        &marks,
+        out,
+    )
 }
 
 fn x_unit(t: &Target, values: &Spanned<Value>) -> String {
@@ -496,6 +507,21 @@ fn x_unit(t: &Target, values: &Spanned<Value>) -> String {
         }
         (None, _) => "index".into(),
         _ => String::new(),
+    }
+}
+
+/// `mark=V` or `mark=[V1, V2]`: swept values to mark on the plot (a critical speed).
+fn marks(v: &Spanned<Value>) -> Result<Vec<f64>, CommandError> {
+    let one = |x: &Spanned<Value>| match &x.node {
+        Value::Number(n) => Ok(n.si),
+        _ => Err(bad(
+            x.span,
+            "mark= takes a value or a list of values of the swept key",
+        )),
+    };
+    match &v.node {
+        Value::List(items) => items.iter().map(one).collect(),
+        _ => Ok(vec![one(v)?]),
     }
 }
 
@@ -526,6 +552,7 @@ fn finish(
     t: &Table,
     csv_path: Option<&str>,
     plot_path: Option<&str>,
+    marks: &[f64],
     out: &mut Vec<OutLine>,
 ) -> Result<(), Fail> {
     let mut heads = vec![head(&t.x_label, &t.x_unit)];
@@ -599,6 +626,13 @@ fn finish(
                 title: format!("{l} vs {}", t.x_label),
                 x_label: head(&t.x_label, &t.x_unit),
                 y_label: head(l, u),
+                vlines: marks
+                    .iter()
+                    .map(|m| VLine {
+                        x: *m,
+                        label: format!("{} {}", format::num(*m), t.x_unit),
+                    })
+                    .collect(),
                 lines: vec![Line {
                     label: format!("{}.y{}", t.name, k + 1),
                     x: t.x.clone(),
@@ -729,5 +763,5 @@ fn merge(s: &mut Session, cmd: &Command, out: &mut Vec<OutLine>) -> Result<(), F
     if s.dry_run {
         return Ok(());
     }
-    finish(s, &table, to.as_deref(), None, out)
+    finish(s, &table, to.as_deref(), None, &[], out)
 }
