@@ -191,3 +191,62 @@ fn sweep_errors_are_located() {
     );
     assert!(e.contains("shard"), "{e}");
 }
+
+#[test]
+fn a_failed_run_is_a_nan_row_with_a_warning() {
+    // dt = 3e-4 s resolves the pole-passing frequency at 100 m/s but not at 250 m/s.
+    let mut s = Session::new();
+    run(&mut s, BEAM);
+    let mut warnings = Vec::new();
+    s.run_script(
+        "solver dt=3e-4 s\nsweep T.speed [100 m/s, 250 m/s] -> min girder[1].mid.uz",
+        "test.gw",
+        &mut |l| {
+            if let OutLine::Warning(w) = l {
+                warnings.push(w.clone())
+            }
+        },
+    )
+    .unwrap_or_else(|d| panic!("{d}"));
+    let y = channel(&s, "sweep.y1");
+    assert!(y[0].is_finite() && y[1].is_nan(), "{y:?}");
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("T.speed = 250 m/s") && w.contains("too coarse")),
+        "{warnings:?}"
+    );
+}
+
+#[test]
+fn a_vehicle_clause_key_can_be_swept() {
+    // The suspension stiffness of a custom quarter car (clause 3), on a rigid but irregular
+    // guideway: each row equals the run with `set Q[3] k=…`.
+    let model = "\
+vehicle Q type=custom body car mass=2800 kg at=[0 m, 0 m, 1 m] dofs=z, body mag mass=603 kg dofs=z, \\
+  spring mag car k=2e5 N/m c=5000 N*s/m, magnet mag lev poles=12
+controller C pd
+train T vehicle=Q cars=1 speed=100 m/s controller=C
+irregularity I psd=sml seed=3 lmin=5 m
+solver coupling=rigid duration=0.5 s dt=2e-4 s
+probe car[1].az
+";
+    let mut s = Session::new();
+    run(&mut s, model);
+    run(&mut s, "sweep Q[3].k [1e5 N/m, 1e6 N/m] -> rms car[1].az");
+    let y = channel(&s, "sweep.y1");
+    for (k, stiff) in ["1e5 N/m", "1e6 N/m"].iter().enumerate() {
+        let mut one = Session::new();
+        run(&mut one, model);
+        run(&mut one, &format!("set Q[3] k={stiff}\nrun"));
+        let a = channel(&one, "car[1].az");
+        let rms = (a.iter().map(|x| x * x).sum::<f64>() / a.len() as f64).sqrt();
+        assert!(
+            (y[k] - rms).abs() <= 1e-12 * rms,
+            "k = {stiff}: {} vs {rms}",
+            y[k]
+        );
+    }
+    // A stiffer suspension passes more of the track to the body.
+    assert!(y[1] > y[0], "{y:?}");
+}

@@ -126,7 +126,7 @@ pub fn train_vehicle(
 }
 
 /// Keys each vehicle type reads (besides `type`); `length` spaces the cars of every type.
-fn type_keys(ty: &str) -> &'static [&'static str] {
+pub fn type_keys(ty: &str) -> &'static [&'static str] {
     match ty {
         "sml" => &[
             "m_c",
