@@ -155,11 +155,28 @@ fn clause_errors_name_the_clause_and_the_position() {
     let e = fails(&mut s, "vehicle Q type=custom body car mass=3 m dofs=z");
     assert!(e.contains("test.gw:1:"), "{e}");
     assert!(e.contains("mass"), "{e}");
-    // Cross-references are checked when the train is built, naming the clause.
+    // A body name that is not a body defined before is located in the line …
+    let line = "vehicle Q type=custom body car mass=3 t dofs=z, body mag mass=600 kg, spring mag carr k=1e6 N/m, magnet mag";
+    let e = fails(&mut s, line);
+    let col = line.find("carr").unwrap() + 1;
+    assert!(e.contains(&format!("test.gw:1:{col}:")), "{e}");
+    assert!(
+        e.contains("no body 'carr' defined before this spring clause"),
+        "{e}"
+    );
+    assert!(e.contains("did you mean 'car'"), "{e}");
+    let e = fails(
+        &mut s,
+        "vehicle Q type=custom magnet mag, body mag mass=600 kg",
+    );
+    assert!(e.contains("no body 'mag'"), "{e}");
+    // … and one changed later by set is caught when the train is built, naming the clause.
     run(
         &mut s,
-        "vehicle Q type=custom body car mass=3 t dofs=z, body mag mass=600 kg, spring mag carr k=1e6 N/m, magnet mag\n\
-         train T vehicle=Q cars=1",
+        &format!(
+            "{}\ntrain T vehicle=Q cars=1\nset Q[3] b=carr",
+            line.replace("carr", "car")
+        ),
     );
     let e = tb::build(&s.state.model, s.state.model.get("T").unwrap()).unwrap_err();
     assert!(e.message.contains("[3] spring"), "{}", e.message);

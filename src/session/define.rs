@@ -193,6 +193,62 @@ fn fill_sections(
     Ok(())
 }
 
+/// A vehicle's clauses refer to bodies by name: each must be a body defined in an earlier
+/// clause (or `ground` for a spring), located at the name that is wrong.
+fn check_body_names(spec: &KindSpec, items: &[Item]) -> Result<(), CommandError> {
+    let mut bodies: Vec<String> = Vec::new();
+    let mut clause: Option<&ClauseSpec> = None;
+    let mut pos = 0;
+    let mut check = |cs: &ClauseSpec, key: &str, v: &Spanned<Value>| -> Result<(), CommandError> {
+        let Some(w) = v.node.word() else {
+            return Ok(());
+        };
+        match (cs.name, key) {
+            ("body", "name") => bodies.push(w.to_string()),
+            ("spring", "a" | "b") if w == "ground" => {}
+            (_, "a" | "b" | "body" | "follows") if !bodies.iter().any(|b| b == w) => {
+                let names: Vec<&str> = bodies.iter().map(String::as_str).collect();
+                return Err(CommandError::at(
+                    v.span,
+                    format!("no body '{w}' defined before this {} clause", cs.name),
+                )
+                .hint(if names.is_empty() {
+                    "define bodies first: body NAME mass=… dofs=…".to_string()
+                } else {
+                    suggest::hint(w, "bodies", &names)
+                }));
+            }
+            _ => {}
+        }
+        Ok(())
+    };
+    for item in items {
+        match item {
+            Item::Comma(_) => clause = None,
+            Item::Value(v) => match clause {
+                None => {
+                    clause = v.node.word().and_then(|w| spec.clause(w));
+                    pos = 0;
+                }
+                Some(cs) if v.node.word().is_some_and(|w| cs.noise.contains(&w)) => {}
+                Some(cs) => {
+                    if let Some(key) = cs.positional.get(pos) {
+                        check(cs, key, v)?;
+                    }
+                    pos += 1;
+                }
+            },
+            Item::Pair { key, value } => {
+                if let Some(cs) = clause {
+                    check(cs, &key.node, value)?;
+                }
+            }
+            Item::Arrow(_) => {}
+        }
+    }
+    Ok(())
+}
+
 /// Check a name for a new object.
 fn check_name(model: &Model, kind: Kind, name: &Spanned<Value>) -> Result<String, CommandError> {
     let w = name.node.word().ok_or_else(|| {
@@ -246,6 +302,9 @@ pub fn define(
         fill_flat(s, rest, &mut obj.params, model, line, true)?;
     } else {
         fill_sections(s, rest, &mut obj, model, line)?;
+        if kind == Kind::Vehicle {
+            check_body_names(s, rest)?;
+        }
     }
     Ok(obj)
 }
