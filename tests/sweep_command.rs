@@ -250,3 +250,28 @@ probe car[1].az
     // A stiffer suspension passes more of the track to the body.
     assert!(y[1] > y[0], "{y:?}");
 }
+
+#[test]
+fn ctrl_c_stops_a_sweep_and_keeps_nothing_half_done() {
+    let mut s = Session::new();
+    run(&mut s, BEAM);
+    let cancel = s.cancel.clone();
+    let t = std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        cancel.cancel();
+    });
+    let started = std::time::Instant::now();
+    let e = fails(
+        &mut s,
+        "sweep T.speed 10..30 m/s step 1 m/s -> min girder[1].mid.uz",
+    );
+    t.join().unwrap();
+    assert!(e.contains("sweep cancelled"), "{e}");
+    // The 21 runs (0.7-2 s simulated at dt = 1e-4 s each, ~4 s of CPU on 2 cores) stop early.
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "{:?}",
+        started.elapsed()
+    );
+    assert!(s.state.channels.get("sweep.y1").is_none());
+}

@@ -15,9 +15,10 @@ use super::CommandSpec;
 use crate::channel::{ChannelGroup, Series};
 use crate::lang::ast::{Command, Item, Number, Span, Spanned, Value};
 use crate::lang::units::{preferred_unit, Dim};
-use crate::lang::CommandError;
+use crate::lang::{parse_command, CommandError};
 use crate::model::{spec, KeySpec, Kind, Model, Param};
 use crate::output::{csv, render_panels, write_atomic, Figure, Line, VLine};
+use crate::run_control::CancelToken;
 use indexmap::IndexMap;
 use rayon::prelude::*;
 use std::path::Path;
@@ -217,20 +218,28 @@ fn with_value(model: &Model, t: &Target, p: &Point) -> Result<Model, CommandErro
     Ok(m)
 }
 
-/// Run one value on a scratch session and evaluate the outputs.
+/// Run one value on a scratch session and evaluate the outputs. The scratch session
+/// shares the sweep's cancel flag (Ctrl-C stops every run); the run is dispatched
+/// directly, because `Session::execute` would clear that flag.
 fn run_one(
     model: Model,
     outputs: &[Output<'_>],
     dry: bool,
+    cancel: &CancelToken,
 ) -> Result<Vec<(f64, String)>, CommandError> {
     let mut s = Session::new();
     s.state.model = model;
     s.dry_run = dry;
+    s.cancel = cancel.clone();
     let mut out = Vec::new();
-    s.execute("run", &mut out).map_err(|f| match f {
+    let cmd = parse_command("run").map_err(CommandError::from)?;
+    super::dispatch(&mut s, &cmd, "run", &mut out).map_err(|f| match f {
         Fail::Cmd(e) => e,
         Fail::Located(d) => CommandError::new(d.to_string()),
     })?;
+    if cancel.is_cancelled() {
+        return Err(CommandError::new("cancelled"));
+    }
     if dry {
         return Ok(vec![(f64::NAN, String::new()); outputs.len()]);
     }
@@ -426,7 +435,7 @@ pub fn sweep(
             if cancel.is_cancelled() {
                 return Err(CommandError::new("cancelled"));
             }
-            run_one(m, &outputs, dry)
+            run_one(m, &outputs, dry, &cancel)
         })
         .collect();
     if cancel.is_cancelled() {
