@@ -267,7 +267,7 @@ fn ctrl_c_stops_a_sweep_and_keeps_nothing_half_done() {
     );
     t.join().unwrap();
     assert!(e.contains("sweep cancelled"), "{e}");
-    // The 21 runs (0.7-2 s simulated at dt = 1e-4 s each, ~4 s of CPU on 2 cores) stop early.
+    // The 21 runs (2-3 s simulated each at dt = 1e-4 s, ~4 s of CPU on 2 cores) stop early.
     assert!(
         started.elapsed().as_secs_f64() < 5.0,
         "{:?}",
