@@ -10,6 +10,8 @@ pub mod run;
 mod signal;
 mod sweep;
 mod track;
+mod vehicle;
+mod viaduct;
 
 pub use args::Args;
 
@@ -147,8 +149,15 @@ pub static CORE: &[CommandSpec] = &[
 ];
 
 /// Every command table.
-pub static GROUPS: &[&[CommandSpec]] =
-    &[CORE, track::SPECS, run::SPECS, comfort::SPECS, sweep::SPECS];
+pub static GROUPS: &[&[CommandSpec]] = &[
+    CORE,
+    track::SPECS,
+    run::SPECS,
+    comfort::SPECS,
+    viaduct::SPECS,
+    vehicle::SPECS,
+    sweep::SPECS,
+];
 
 /// Every command, in table order.
 pub fn all() -> impl Iterator<Item = &'static CommandSpec> {
