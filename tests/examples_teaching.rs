@@ -65,6 +65,11 @@ fn example_03_force_mass_sprung() {
 }
 
 #[test]
+fn example_04_electromagnet() {
+    replay("04_electromagnet");
+}
+
+#[test]
 fn example_05_quarter_car_span() {
     replay("05_quarter_car_span");
 }
