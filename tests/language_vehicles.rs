@@ -216,3 +216,36 @@ fn custom_vehicles_save_and_replay() {
     assert_eq!(a.state.model, b.state.model, "{text}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn custom_quarter_car_bounce_mode_is_the_body_on_its_suspension() {
+    // The controlled magnet is much stiffer than the suspension (its mode is at ~42 Hz),
+    // so the body bounces nearly as on a fixed base: f = sqrt(k/m)/2pi = 1.345 Hz,
+    // zeta = c / (2 sqrt(k m)) = 0.1056 (series flexibility lowers f by < 1 %).
+    let mut s = Session::new();
+    run(
+        &mut s,
+        "vehicle Q type=custom body car mass=2800 kg at=[0 m, 0 m, 1 m] dofs=z, \
+         body mag mass=603 kg dofs=z, spring mag car k=2e5 N/m c=5000 N*s/m, magnet mag lev poles=12\n\
+         controller C pd\ntrain T vehicle=Q cars=1 controller=C",
+    );
+    let t = train_of(&s, "T");
+    let modes = guideway::train::analyse(&t).unwrap();
+    let bounce = modes
+        .modes
+        .iter()
+        .find(|m| m.body == "car1" && m.frequency_hz > 0.0)
+        .expect("a car bounce mode");
+    let f = (2e5f64 / 2800.0).sqrt() / (2.0 * std::f64::consts::PI);
+    let zeta = 5000.0 / (2.0 * (2e5f64 * 2800.0).sqrt());
+    assert!(
+        (bounce.frequency_hz - f).abs() < 0.02 * f,
+        "{} Hz vs {f}",
+        bounce.frequency_hz
+    );
+    assert!(
+        (bounce.damping_ratio - zeta).abs() < 0.02 * zeta,
+        "{} vs {zeta}",
+        bounce.damping_ratio
+    );
+}
