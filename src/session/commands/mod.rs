@@ -8,6 +8,7 @@ mod plotting;
 mod query;
 pub mod run;
 mod signal;
+mod sweep;
 mod track;
 mod vehicle;
 mod viaduct;
@@ -155,6 +156,7 @@ pub static GROUPS: &[&[CommandSpec]] = &[
     comfort::SPECS,
     viaduct::SPECS,
     vehicle::SPECS,
+    sweep::SPECS,
 ];
 
 /// Every command, in table order.
