@@ -204,3 +204,23 @@ fn show_reports_provenance() {
         .iter()
         .any(|l| l.contains("kp") && l.contains("4000 V/m") && l.contains("B4.Kp")));
 }
+
+#[test]
+fn examples_are_listed_and_the_compiled_in_scripts_match_the_files() {
+    let mut s = Session::new();
+    let out = run(&mut s, "example");
+    assert_eq!(out.iter().filter(|l| l.contains(".gw")).count(), 9);
+    let help = run(&mut s, "help examples");
+    assert!(help.iter().any(|l| l.contains("04_electromagnet.gw")));
+    for (file, text) in guideway::session::commands::examples::EXAMPLES {
+        let on_disk = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("examples")
+                .join(file),
+        )
+        .unwrap();
+        assert_eq!(&on_disk, text, "{file}");
+    }
+    let err = s.run_script("example 10", "t.gw", &mut |_| {}).unwrap_err();
+    assert!(err.message.contains("1..9"), "{err}");
+}

@@ -105,7 +105,7 @@ pub fn run(
                     .map(|k| format!("  {:<13} {}", k.keyword(), spec(*k).help)),
             );
             v.push(
-                "more: help COMMAND, help KIND, help units, help channels, help language".into(),
+                "more: help COMMAND, help KIND, help units, help channels, help language, help examples".into(),
             );
             v
         }
@@ -116,7 +116,7 @@ pub fn run(
         }
         Some(Ok(t)) => topic_lines(&t).ok_or_else(|| {
             let mut topics = names();
-            topics.extend(["units", "channels", "language"]);
+            topics.extend(["units", "channels", "language", "examples"]);
             CommandError::at(cmd.items[0].span(), format!("no help for '{t}'"))
                 .hint(suggest::hint(&t, "topics", &topics))
         })?,
@@ -144,6 +144,11 @@ fn topic_lines(t: &str) -> Option<Vec<String>> {
         ]),
         "channels" => Some(CHANNELS.lines().map(str::to_string).collect()),
         "language" => Some(LANGUAGE.lines().map(str::to_string).collect()),
+        "examples" => {
+            let mut v = vec!["teaching examples (example N runs one):".to_string()];
+            v.extend(super::commands::examples::listing());
+            Some(v)
+        }
         _ => None,
     }
 }

@@ -137,6 +137,20 @@ impl Session {
 
     /// `source FILE`: run another script inside this one (a nested transaction).
     pub fn source(&mut self, path: &str, out: &mut Vec<OutLine>) -> Result<(), Fail> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            CommandError::new(format!("cannot read '{path}': {e}"))
+                .hint("paths are relative to the working directory")
+        })?;
+        self.source_text(&text, path, out)
+    }
+
+    /// Run script text labelled `label` inside this session (a nested transaction).
+    pub fn source_text(
+        &mut self,
+        text: &str,
+        label: &str,
+        out: &mut Vec<OutLine>,
+    ) -> Result<(), Fail> {
         if self.depth >= MAX_DEPTH {
             return Err(
                 CommandError::new(format!("source nested more than {MAX_DEPTH} deep"))
@@ -144,14 +158,10 @@ impl Session {
                     .into(),
             );
         }
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            CommandError::new(format!("cannot read '{path}': {e}"))
-                .hint("paths are relative to the working directory")
-        })?;
         self.depth += 1;
-        let outer = std::mem::replace(&mut self.file, path.to_string());
+        let outer = std::mem::replace(&mut self.file, label.to_string());
         let mut sink = |l: &OutLine| out.push(l.clone());
-        let result = self.run_lines(&text, path, &mut sink);
+        let result = self.run_lines(text, label, &mut sink);
         self.file = outer;
         self.depth -= 1;
         result.map_err(|d| Fail::Located(Box::new(d)))

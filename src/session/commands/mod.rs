@@ -2,6 +2,7 @@
 
 mod args;
 mod comfort;
+pub mod examples;
 mod files;
 mod objects;
 mod plotting;
@@ -151,6 +152,7 @@ pub static CORE: &[CommandSpec] = &[
 /// Every command table.
 pub static GROUPS: &[&[CommandSpec]] = &[
     CORE,
+    examples::SPECS,
     track::SPECS,
     run::SPECS,
     comfort::SPECS,

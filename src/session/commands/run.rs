@@ -65,28 +65,30 @@ fn channel_defs(
     spans: usize,
     cars: usize,
 ) -> Result<Vec<ChannelDef>, CommandError> {
-    let mut names: Vec<String> = model.probes.iter().map(|p| p.channel.clone()).collect();
-    if names.is_empty() {
-        for c in 1..=cars {
-            names.extend(["az", "ay", "roll_rate", "uz"].map(|q| format!("car[{c}].{q}")));
-        }
-        if viaduct.is_some() {
-            for n in 1..=spans {
-                names.extend(["uz", "az"].map(|q| format!("girder[{n}].mid.{q}")));
-            }
-        }
-        names.extend(["gap", "force"].map(|q| format!("magnet[4].lev.left.{q}")));
-    }
-    names
-        .iter()
-        .map(|n| {
-            parse_channel(n).and_then(|segs| {
-                resolve(n, &segs, train, viaduct).map_err(|e| {
-                    CommandError::new(e).hint("help channels; probe remove CHANNEL drops a probe")
-                })
+    let probed: Vec<String> = model.probes.iter().map(|p| p.channel.clone()).collect();
+    let resolve_one = |n: &String| {
+        parse_channel(n).and_then(|segs| {
+            resolve(n, &segs, train, viaduct).map_err(|e| {
+                CommandError::new(e).hint("help channels; probe remove CHANNEL drops a probe")
             })
         })
-        .collect()
+    };
+    if !probed.is_empty() {
+        return probed.iter().map(resolve_one).collect();
+    }
+    // The default set: whatever of it this model has (a custom vehicle may have no
+    // car bodies or SML magnets).
+    let mut names = Vec::new();
+    for c in 1..=cars {
+        names.extend(["az", "ay", "roll_rate", "uz"].map(|q| format!("car[{c}].{q}")));
+    }
+    if viaduct.is_some() {
+        for n in 1..=spans {
+            names.extend(["uz", "az"].map(|q| format!("girder[{n}].mid.{q}")));
+        }
+    }
+    names.extend(["gap", "force"].map(|q| format!("magnet[4].lev.left.{q}")));
+    Ok(names.iter().filter_map(|n| resolve_one(n).ok()).collect())
 }
 
 /// A channel name → path segments with numeric indices.
