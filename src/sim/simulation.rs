@@ -376,9 +376,7 @@ impl Simulation {
             *f = 2.0 * now - before;
         }
         let flexible = self.opts.coupling == Coupling::Flexible;
-        let mut outer = 0;
-        let mut inner_total = 0;
-        let mut residual = f64::INFINITY;
+        let (mut outer, mut inner_total, mut residual) = (0, 0, f64::INFINITY);
         loop {
             outer += 1;
             if flexible {
@@ -430,42 +428,22 @@ impl Simulation {
     /// Iterate the train against fixed rail inputs until its gaps converge; returns the
     /// number of iterations.
     fn iterate_train(&mut self, t1: f64) -> Result<usize, SimError> {
-        let dt = self.opts.dt;
-        let mut it = 0;
-        loop {
-            it += 1;
-            self.train.solve_bodies(&self.forces)?;
-            let f = self.train.evaluate_poles(
-                dt,
-                &self.rail,
-                &self.rate,
-                &mut self.gaps,
-                &mut self.rates,
-            )?;
-            self.forces.copy_from_slice(f);
-            if self.gaps.iter().any(|g| !g.is_finite()) {
-                return Err(SimError::Diverged { time: t1 });
-            }
-            if it > 1 {
-                self.inner_residual = self
-                    .gaps
-                    .iter()
-                    .zip(&self.gaps_prev)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max);
-                if self.inner_residual <= self.opts.tolerance {
-                    return Ok(it);
-                }
-            }
-            if it >= self.opts.max_iterations {
-                return Err(SimError::NotConverged {
-                    time: t1,
-                    iterations: it,
-                    residual: self.inner_residual,
-                });
-            }
-            self.gaps_prev.copy_from_slice(&self.gaps);
-        }
+        let mut it = TrainIteration {
+            train: &mut self.train,
+            forces: &mut self.forces,
+            gaps: &mut self.gaps,
+            gaps_prev: &mut self.gaps_prev,
+            rates: &mut self.rates,
+            rail: &self.rail,
+            rate: &self.rate,
+            dt: self.opts.dt,
+            tolerance: self.opts.tolerance,
+            max_iterations: self.opts.max_iterations,
+            time: t1,
+        };
+        let (n, residual) = it.run()?;
+        self.inner_residual = residual;
+        Ok(n)
     }
 
     fn frame_value(&self, body: usize, what: FrameQuantity) -> f64 {
@@ -644,4 +622,58 @@ fn check_options(o: &SimOptions) -> Result<(), SimError> {
         }
     }
     Ok(())
+}
+
+/// The train side of one coupled iteration, borrowed apart from the viaduct so that the
+/// two can run on different cores.
+struct TrainIteration<'a> {
+    train: &'a mut Train,
+    forces: &'a mut [f64],
+    gaps: &'a mut [f64],
+    gaps_prev: &'a mut [f64],
+    rates: &'a mut [f64],
+    rail: &'a [f64],
+    rate: &'a [f64],
+    dt: f64,
+    tolerance: f64,
+    max_iterations: usize,
+    time: f64,
+}
+
+impl TrainIteration<'_> {
+    /// Bodies, coils and controllers against fixed rail inputs until the gaps change by
+    /// less than the tolerance; returns (iterations, last gap change).
+    fn run(&mut self) -> Result<(usize, f64), SimError> {
+        let mut it = 0;
+        loop {
+            it += 1;
+            self.train.solve_bodies(self.forces)?;
+            let f = self
+                .train
+                .evaluate_poles(self.dt, self.rail, self.rate, self.gaps, self.rates)?;
+            self.forces.copy_from_slice(f);
+            if self.gaps.iter().any(|g| !g.is_finite()) {
+                return Err(SimError::Diverged { time: self.time });
+            }
+            if it > 1 {
+                let residual = self
+                    .gaps
+                    .iter()
+                    .zip(self.gaps_prev.iter())
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                if residual <= self.tolerance {
+                    return Ok((it, residual));
+                }
+                if it >= self.max_iterations {
+                    return Err(SimError::NotConverged {
+                        time: self.time,
+                        iterations: it,
+                        residual,
+                    });
+                }
+            }
+            self.gaps_prev.copy_from_slice(self.gaps);
+        }
+    }
 }

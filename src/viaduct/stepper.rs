@@ -45,7 +45,7 @@ impl StepOptions {
 
 /// An implicit integrator of the viaduct (Newmark average acceleration: unconditionally
 /// stable, no numerical damping).
-pub trait Stepper {
+pub trait Stepper: Send {
     /// Time step, s.
     fn dt(&self) -> f64;
     /// Time of the committed state, s.
