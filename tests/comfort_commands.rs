@@ -602,3 +602,36 @@ fn time_history_of_the_sml_transition_matches_the_averaged_closed_form() {
     let t_mid = before + 0.5 * lt / v;
     assert!((value(&th, "car[1].t_roll_rate_max") - t_mid).abs() < 2.0 * dt);
 }
+
+#[test]
+fn optimize_defines_the_optimum_as_a_route_and_compare_lines_results_up() {
+    let mut s = guideway::session::Session::new();
+    let mut lines = Vec::new();
+    s.run_script(
+        "optimize curve speed=300 km/h deflection=0.255 rad pct0=9.14 % route=OPT approach=50 m exit=50 m\n\
+         geometry OPT at=1300 m\n\
+         pct curve speed=300 km/h radius=3300 m transition=371.52 m cant=12 deg name=a\n\
+         pct curve speed=300 km/h radius=3300 m transition=371.52 m cant=12 deg fr=1 name=b\n\
+         compare a b",
+        "t.gw",
+        &mut |l| {
+            if let guideway::session::OutLine::Result(r) = l {
+                lines.push(r.clone())
+            }
+        },
+    )
+    .unwrap();
+    // After the whole curve the track has turned by the deflection.
+    let yaw = lines.iter().find(|l| l.starts_with("yaw = ")).unwrap();
+    let v: f64 = yaw[6..].split(' ').next().unwrap().parse().unwrap();
+    assert!((v - 0.255).abs() < 1e-9, "{yaw}");
+    let route = s.state.model.get("OPT").unwrap();
+    assert_eq!(route.sections.len(), 3);
+    // fr scales only the deficiency terms: with Cd ≠ 0 the two differ, the roll rate term
+    // (v²/gR − fr·Cd) moves by (1.2 − 1)·Cd·2v/Lt.
+    let ay = lines
+        .iter()
+        .find(|l| l.starts_with("ay_max: a = "))
+        .expect("compare lists ay_max");
+    assert!(ay.contains("difference = 20 %"), "{ay}");
+}

@@ -51,13 +51,22 @@ pub static SPECS: &[CommandSpec] = &[
         name: "optimize",
         synopsis: "optimize curve speed=V deflection=DPSI [pct0=P] [method=min-length|kufver] [max_cant=12 deg] [max_cant_rate=0.1 rad/s] \
                    [max_deficiency=CD] [min_arc=0 m] [form=sinusoid] [posture=standing|seated] [fr=1.2] \
-                   [setting_out=E | existing_radius=3300 m existing_transition=371.52 m] [name=min_length|kufver]",
+                   [setting_out=E | existing_radius=3300 m existing_transition=371.52 m] [name=min_length|kufver] \
+                   [route=NAME approach=100 m exit=100 m]",
         help: "Alignment of a curve between two straights (closed-form PCT). min-length: the shortest Lt + R·Δψ with PCT ≤ pct0 (required). \
                kufver: the least PCT with the curve through the setting-out point E from the intersection of the straights; E is setting_out=…, \
                or else that of the existing curve existing_radius/existing_transition (default the SML curve, 3300 m and 371.52 m). \
-               Prints R, Lt, D, Cd, total and arc length, setting-out distance, the intermediate quantities, PCT, and the binding limits.",
-        example: "optimize curve speed=300 km/h deflection=0.255 rad pct0=9.14 %",
+               Prints R, Lt, D, Cd, total and arc length, setting-out distance, the intermediate quantities, PCT, and the binding limits. \
+               route=NAME also defines the optimum as a route (straight approach, the curve, straight exit) to run the dynamic model on.",
+        example: "optimize curve speed=300 km/h deflection=0.255 rad pct0=9.14 % route=OPT",
         run: optimize,
+    },
+    CommandSpec {
+        name: "compare",
+        synopsis: "compare A B",
+        help: "Two sets of results side by side: every quantity A.KEY that B.KEY also has (e.g. pct car[2] name=dynamic against pct curve … name=closed), with the difference in %.",
+        example: "compare dynamic closed",
+        run: compare,
     },
     CommandSpec {
         name: "design",
@@ -535,11 +544,22 @@ fn pct_history(s: &mut Session, cmd: &Command, out: &mut Vec<OutLine>) -> Result
     }
     let (ay, roll, default_name) = match &car {
         Some((c, span)) => {
+            // Comfort uses the absolute car-body motion: the `_abs` channels of a curved
+            // run when they were recorded (on straight track the two are the same).
             let find = |q: &str| {
-                s.state.channels.get(&format!("{c}.{q}")).ok_or_else(|| {
-                    CommandError::at(*span, format!("no channel named '{c}.{q}'"))
-                        .hint(format!("probe {c}.ay {c}.roll_rate, then run"))
-                })
+                s.state
+                    .channels
+                    .get(&format!("{c}.{q}_abs"))
+                    .or_else(|| s.state.channels.get(&format!("{c}.{q}")))
+                    .ok_or_else(|| {
+                        CommandError::at(
+                            *span,
+                            format!("no channel named '{c}.{q}_abs' or '{c}.{q}'"),
+                        )
+                        .hint(format!(
+                            "probe {c}.{q}_abs (absolute, in the car-body frame), then run"
+                        ))
+                    })
             };
             ((find("ay")?, *span), (find("roll_rate")?, *span), c.clone())
         }
@@ -669,6 +689,9 @@ const OPT_KEYS: &[&str] = &[
     "existing_radius",
     "existing_transition",
     "name",
+    "route",
+    "approach",
+    "exit",
 ];
 
 /// The PCT limit used when none is given (Kufver's method): never binding.
@@ -885,7 +908,69 @@ pub fn optimize(
         )));
     }
     results.record(s);
+    if let Some(route) = args.text("route")? {
+        let approach = args.number("approach", Dim::LENGTH)?.unwrap_or(100.0);
+        let exit = args.number("exit", Dim::LENGTH)?.unwrap_or(100.0);
+        let obj = curve_route(&route, &p.spec, &design, approach, exit);
+        let msg = format!("defined route {route}: straight {approach} m, the optimum curve ({} m), straight {exit} m", format::num(design.total_length));
+        if let Some(o) = s
+            .state
+            .model
+            .get(&route)
+            .filter(|o| o.kind != crate::model::Kind::Route)
+        {
+            return Err(CommandError::at(
+                span_of(&args, "route"),
+                format!("'{route}' is already a {}", o.kind),
+            )
+            .into());
+        }
+        s.state.model.objects.insert(route.clone(), obj);
+        out.push(OutLine::Info(msg));
+    }
     Ok(())
+}
+
+/// The optimum as a route object: straight, curve section, straight. Values are
+/// written in full precision so `save` replays them exactly.
+fn curve_route(
+    name: &str,
+    spec: &CurveDesignSpec,
+    d: &CurveDesign,
+    approach: f64,
+    exit: f64,
+) -> crate::model::Object {
+    use crate::model::{Kind, Object, Param, ParamValue, Section};
+    let user = |v: f64, unit: &str| Param::user(ParamValue::Number(v), format!("{v} {unit}"));
+    let mut o = Object::new(Kind::Route, name);
+    let straight = |l: f64| Section {
+        clause: "straight".into(),
+        params: [("length".to_string(), user(l, "m"))].into_iter().collect(),
+    };
+    let form = match spec.form {
+        TransitionForm::Clothoid => "clothoid",
+        TransitionForm::FifthOrder => "fifth",
+        TransitionForm::SeventhOrder => "seventh",
+        TransitionForm::HalfWaveSine => "cosine",
+        TransitionForm::Sinusoid => "sinusoid",
+    };
+    let curve = Section {
+        clause: "curve".into(),
+        params: [
+            ("deflection".to_string(), user(spec.deflection, "rad")),
+            ("radius".to_string(), user(d.radius, "m")),
+            ("transition".to_string(), user(d.transition_length, "m")),
+            ("cant".to_string(), user(d.cant, "rad")),
+            (
+                "form".to_string(),
+                Param::user(ParamValue::Word(form.into()), form.into()),
+            ),
+        ]
+        .into_iter()
+        .collect(),
+    };
+    o.sections = vec![straight(approach), curve, straight(exit)];
+    o
 }
 
 const DESIGN_KEYS: &[&str] = &[
@@ -1467,5 +1552,76 @@ pub fn check(
         }
     }
     results.record(s);
+    Ok(())
+}
+
+/// `compare A B`: one-sample result channels of two prefixes side by side.
+pub fn compare(
+    s: &mut Session,
+    cmd: &Command,
+    _line: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let args = Args::new(cmd, &[])?;
+    let (a, b) = match args.values.as_slice() {
+        [a, b] => match (&a.node, &b.node) {
+            (Value::Path(x), Value::Path(y)) => (x.text.clone(), y.text.clone()),
+            _ => {
+                return Err(CommandError::at(a.span, "compare takes two result names")
+                    .hint("e.g. compare dynamic closed")
+                    .into())
+            }
+        },
+        _ => {
+            return Err(CommandError::at(args.end, "compare takes two result names")
+                .hint("e.g. compare dynamic closed")
+                .into())
+        }
+    };
+    if s.dry_run {
+        return Ok(());
+    }
+    let keys: Vec<String> = s
+        .state
+        .channels
+        .names()
+        .filter_map(|n| n.strip_prefix(&format!("{a}.")).map(str::to_string))
+        .collect();
+    let mut rows = 0;
+    for k in keys {
+        let (Some(x), Some(y)) = (
+            s.state.channels.get(&format!("{a}.{k}")),
+            s.state.channels.get(&format!("{b}.{k}")),
+        ) else {
+            continue;
+        };
+        if x.series.values.len() != 1 || y.series.values.len() != 1 {
+            continue;
+        }
+        let (vx, vy) = (x.series.values[0], y.series.values[0]);
+        let unit = if x.series.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", x.series.unit)
+        };
+        let diff = if vy != 0.0 {
+            format!("{} %", format::num(100.0 * (vx - vy) / vy.abs()))
+        } else {
+            "-".into()
+        };
+        out.push(OutLine::Result(format!(
+            "{k}: {a} = {}{unit}, {b} = {}{unit}, difference = {diff}",
+            format::num(vx),
+            format::num(vy)
+        )));
+        rows += 1;
+    }
+    if rows == 0 {
+        return Err(
+            CommandError::at(cmd.span, format!("no quantities common to '{a}' and '{b}'"))
+                .hint("name results with name=… in pct, optimize, comfort")
+                .into(),
+        );
+    }
     Ok(())
 }
