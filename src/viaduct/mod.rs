@@ -64,6 +64,7 @@ pub mod newmark_direct;
 pub mod probe;
 pub mod rail_map;
 pub mod section;
+pub mod shell;
 pub mod sparse;
 pub mod spec;
 pub mod spring;
