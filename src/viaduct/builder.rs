@@ -9,7 +9,11 @@ use super::error::ViaductError;
 use super::frame_element::{local_dof_rows, FrameElement, Member};
 use super::rail_map::{Carrier, RailLine, ROW_DOFS};
 use super::section::{BeamSection, GRAVITY};
+use super::shell::assembly::add_shells;
+use super::shell::girder::ShellEnd;
+use super::shell::{DeckGrid, ShellElement};
 use super::sparse::{SymCsc, TripletBuilder};
+use super::spec::GirderSpec;
 use super::spec::{
     BearingSpec, Continuity, ElasticBearings, PierSpec, RailSpec, RailUnits, ViaductSpec,
 };
@@ -20,17 +24,21 @@ use nalgebra::{Matrix3, Vector3};
 
 const TOL_S: f64 = 1e-6;
 
-/// Working state of one build.
-struct Build<'a> {
-    spec: &'a ViaductSpec,
-    route: &'a dyn Alignment,
-    map: DofMap,
-    elements: Vec<FrameElement>,
-    springs: Vec<SpringDamper>,
-    girder_nodes: Vec<Vec<(f64, usize)>>,
-    girder_mid: Vec<usize>,
-    pier_tops: Vec<usize>,
+/// Working state of one build (the shell girder code in [`super::shell::girder`] extends it).
+pub(crate) struct Build<'a> {
+    pub(crate) spec: &'a ViaductSpec,
+    pub(crate) route: &'a dyn Alignment,
+    pub(crate) map: DofMap,
+    pub(crate) elements: Vec<FrameElement>,
+    pub(crate) springs: Vec<SpringDamper>,
+    pub(crate) girder_nodes: Vec<Vec<(f64, usize)>>,
+    pub(crate) girder_mid: Vec<usize>,
+    pub(crate) pier_tops: Vec<usize>,
     carrier_elements: [Vec<(usize, f64, f64)>; 2],
+    pub(crate) shells: Vec<ShellElement>,
+    pub(crate) deck: Vec<DeckGrid>,
+    /// Shell girder ends per span: [start, end].
+    pub(crate) shell_ends: Vec<[ShellEnd; 2]>,
 }
 
 impl Viaduct {
@@ -55,9 +63,15 @@ impl Viaduct {
             girder_mid: Vec::new(),
             pier_tops: Vec::new(),
             carrier_elements: [Vec::new(), Vec::new()],
+            shells: Vec::new(),
+            deck: Vec::new(),
+            shell_ends: Vec::new(),
         };
         b.piers();
-        b.girders();
+        match spec.girder {
+            GirderSpec::Shell(section) => b.shell_girders(&section)?,
+            _ => b.girders(),
+        }
         b.supports();
         match spec.rails {
             RailSpec::Units(u) => b.rails(&u),
@@ -69,15 +83,15 @@ impl Viaduct {
 }
 
 impl Build<'_> {
-    fn support_s(&self, i: usize) -> f64 {
+    pub(crate) fn support_s(&self, i: usize) -> f64 {
         self.spec.start + i as f64 * self.spec.span_length
     }
 
-    fn normal(&self, s: f64) -> Vector3<f64> {
+    pub(crate) fn normal(&self, s: f64) -> Vector3<f64> {
         self.route.rotation(s).column(2).into_owned()
     }
 
-    fn axis_point(&self, s: f64) -> Vector3<f64> {
+    pub(crate) fn axis_point(&self, s: f64) -> Vector3<f64> {
         self.route.centreline(s) - self.normal(s) * self.spec.axis_depth
     }
 
@@ -199,6 +213,9 @@ impl Build<'_> {
     }
 
     fn supports(&mut self) {
+        if !self.shell_ends.is_empty() {
+            return self.shell_supports();
+        }
         for i in 0..=self.spec.spans {
             let pier = self.pier_tops.get(i).copied();
             for (node, fixed) in self.girder_ends(i) {
@@ -210,7 +227,7 @@ impl Build<'_> {
         }
     }
 
-    fn rigid_bearing(&mut self, node: usize, fixed: bool, pier: Option<usize>) {
+    pub(crate) fn rigid_bearing(&mut self, node: usize, fixed: bool, pier: Option<usize>) {
         let rule = match pier {
             Some(master) => DofRule::Tied { master },
             None => DofRule::Fixed,
@@ -223,7 +240,7 @@ impl Build<'_> {
         }
     }
 
-    fn elastic_bearing(
+    pub(crate) fn elastic_bearing(
         &mut self,
         node: usize,
         fixed: bool,
@@ -279,7 +296,7 @@ impl Build<'_> {
                             .map
                             .add_node(self.route.rail(side, s), self.route.rotation(s));
                         if i % (2 * u.refinement) == u.refinement {
-                            let girder = self.girder_node_at(span, s);
+                            let girder = self.bracket_node(span, side, s);
                             self.map.tie_all(node, girder);
                             // Only the first bracket holds the unit longitudinally: rigid
                             // longitudinal ties at all four would make the rails act as a
@@ -305,6 +322,20 @@ impl Build<'_> {
                 }
             }
         }
+    }
+
+    /// The girder node a bracket at arc `s` of `side` is tied to.
+    fn bracket_node(&self, span: usize, side: Side, s: f64) -> usize {
+        match self.deck.get(span) {
+            Some(deck) => deck.nearest(s, self.rail_lateral(side, s)),
+            None => self.girder_node_at(span, s),
+        }
+    }
+
+    /// Lateral position of the rail of `side` in the track frame at `s`, m.
+    pub(crate) fn rail_lateral(&self, side: Side, s: f64) -> f64 {
+        let lateral = self.route.rotation(s).column(1).into_owned();
+        (self.route.rail(side, s) - self.route.centreline(s)).dot(&lateral)
     }
 
     fn girder_node_at(&self, span: usize, s: f64) -> usize {
@@ -385,6 +416,7 @@ impl Build<'_> {
                 }
             }
         }
+        add_shells(&self.map, &self.shells, &mut kb, &mut mb, &mut weight, g);
         for s in &self.springs {
             let row = s.elongation_row(&self.map);
             let dofs: Vec<(usize, usize)> = row.iter().map(|r| r.0).collect();
@@ -406,6 +438,8 @@ impl Build<'_> {
             spec: *self.spec,
             dofs: self.map,
             elements: self.elements,
+            shells: self.shells,
+            deck: self.deck,
             springs: self.springs,
             k,
             m,

@@ -27,6 +27,14 @@ pub enum Probe {
     Node {
         node: usize,
     },
+    /// Shell girder only: the top-slab node of `span` nearest to `x` m from the span's
+    /// first support and `lateral` m from the track centreline (left positive), e.g.
+    /// midspan between the rails (`x = L/2, lateral = 0`) or next to a bracket.
+    Deck {
+        span: usize,
+        x: f64,
+        lateral: f64,
+    },
 }
 
 /// Displacement (m, rad), velocity and acceleration of a probe.
@@ -67,10 +75,22 @@ impl Viaduct {
                 node
             }
             Probe::Rail { side, s } => return self.rail_probe_rows(side, s),
+            Probe::Deck { span, x, lateral } => self.deck_node(span, x, lateral)?,
         };
         Ok(ProbeRows {
             rows: self.node_rows(node),
         })
+    }
+
+    /// The top-slab node of a shell span nearest to (`x` from the span start, `lateral`).
+    pub fn deck_node(&self, span: usize, x: f64, lateral: f64) -> Result<usize, ViaductError> {
+        let (s0, _) = self.span_range(span)?;
+        let deck = self.deck.get(span - 1).ok_or(ViaductError::InvalidSpec {
+            field: "probe",
+            value: "deck".into(),
+            hint: "deck probes need a shell girder (GirderSpec::Shell)",
+        })?;
+        Ok(deck.nearest(s0 + x, lateral))
     }
 
     fn rail_probe_rows(&self, side: Side, s: f64) -> Result<ProbeRows, ViaductError> {

@@ -3,6 +3,7 @@
 use super::damping::DampingSpec;
 use super::error::{non_negative, positive, ViaductError};
 use super::section::BeamSection;
+use super::shell::BoxSection;
 use super::timoshenko::MassKind;
 use serde::{Deserialize, Serialize};
 
@@ -15,6 +16,10 @@ pub enum GirderSpec {
     SmlLight,
     /// A user section.
     Section(BeamSection),
+    /// A shell box girder (flat shell elements, [`BoxSection`]; SML: `BoxSection::sml()`),
+    /// which adds the local deck response under the brackets. Needs simply supported
+    /// spans and rail units; rigid bearings only without piers.
+    Shell(BoxSection),
 }
 
 impl GirderSpec {
@@ -23,6 +28,7 @@ impl GirderSpec {
             GirderSpec::Sml => BeamSection::sml_girder(),
             GirderSpec::SmlLight => BeamSection::sml_girder_light(),
             GirderSpec::Section(s) => *s,
+            GirderSpec::Shell(b) => b.equivalent_beam(),
         }
     }
 }
@@ -225,6 +231,9 @@ impl ViaductSpec {
             });
         }
         self.girder.section().validate()?;
+        if let GirderSpec::Shell(b) = &self.girder {
+            self.validate_shell(b)?;
+        }
         self.damping.coefficients()?;
         if let RailSpec::Units(u) = &self.rails {
             self.validate_rails(u)?;
@@ -254,6 +263,36 @@ impl ViaductSpec {
                     hint: "use at least 1 element per pier",
                 });
             }
+        }
+        Ok(())
+    }
+
+    fn validate_shell(&self, b: &BoxSection) -> Result<(), ViaductError> {
+        b.validate()?;
+        let bad = |field, hint| {
+            Err(ViaductError::InvalidSpec {
+                field,
+                value: "shell girder".into(),
+                hint,
+            })
+        };
+        if self.continuity != Continuity::SimplySupported {
+            return bad(
+                "continuity",
+                "a shell girder is built as simply supported spans",
+            );
+        }
+        if !matches!(self.rails, RailSpec::Units(_)) {
+            return bad(
+                "rails",
+                "a shell girder carries the loads through rail units: use rail units",
+            );
+        }
+        if self.bearings == BearingSpec::Rigid && self.piers != PierSpec::None {
+            return bad(
+                "bearings",
+                "use elastic bearings on piers with a shell girder (rigid ones only on the ground)",
+            );
         }
         Ok(())
     }

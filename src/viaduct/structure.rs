@@ -5,6 +5,7 @@ use super::dofs::DofMap;
 use super::error::ViaductError;
 use super::frame_element::FrameElement;
 use super::rail_map::{RailLine, RailLoad, RailPoint, ROW_DOFS};
+use super::shell::{DeckGrid, ShellElement};
 use super::sparse::SymCsc;
 use super::spec::ViaductSpec;
 use super::spring::SpringDamper;
@@ -16,6 +17,10 @@ pub struct Viaduct {
     pub spec: ViaductSpec,
     pub dofs: DofMap,
     pub elements: Vec<FrameElement>,
+    /// Shell elements of a shell girder (empty for beam girders).
+    pub shells: Vec<ShellElement>,
+    /// Per span: the top-slab node grid of a shell girder (empty for beam girders).
+    pub deck: Vec<DeckGrid>,
     pub springs: Vec<SpringDamper>,
     /// Stiffness, mass and total damping (α M + β K + bearing dashpots), reduced DOFs.
     pub k: SymCsc,
@@ -28,9 +33,10 @@ pub struct Viaduct {
     pub beta: f64,
     /// Rail lines, `[left, right]`.
     pub rails: [RailLine; 2],
-    /// Per span: (arc length, node) of every girder node, sorted.
+    /// Per span: (arc length, node) of every girder node, sorted (shell girder: the
+    /// bottom-slab centre line).
     pub girder_nodes: Vec<Vec<(f64, usize)>>,
-    /// Per span: the girder node at midspan.
+    /// Per span: the girder node at midspan (shell girder: bottom-slab centre).
     pub girder_mid: Vec<usize>,
     /// Per support line (spans + 1, when piers exist): the pier-top node.
     pub pier_tops: Vec<usize>,
@@ -147,8 +153,9 @@ pub struct ViaductSummary {
     pub girder_elements: usize,
     pub rail_elements: usize,
     pub pier_elements: usize,
+    pub shell_elements: usize,
     pub springs: usize,
-    /// Mass of the girders, rails and piers, kg.
+    /// Mass of the girders (beams or shells), rails and piers, kg.
     pub mass: f64,
     /// Rayleigh α (1/s) and β (s).
     pub alpha: f64,
@@ -167,12 +174,14 @@ impl Viaduct {
             girder_elements: count(&|m| matches!(m, Member::Girder { .. })),
             rail_elements: count(&|m| matches!(m, Member::Rail { .. })),
             pier_elements: count(&|m| matches!(m, Member::Pier { .. })),
+            shell_elements: self.shells.len(),
             springs: self.springs.len(),
             mass: self
                 .elements
                 .iter()
                 .map(|e| e.section.mass_per_length() * e.length)
-                .sum(),
+                .sum::<f64>()
+                + self.shells.iter().map(|e| e.mass_total()).sum::<f64>(),
             alpha: self.alpha,
             beta: self.beta,
         }
