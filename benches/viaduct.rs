@@ -101,5 +101,34 @@ fn direct_step(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, assembly_and_modes, modal_step, direct_step);
+/// One SML span with the shell box girder (default mesh: 0.35 m across, 0.387 m along):
+/// building it, and building plus factoring K (the static-correction / direct-step cost).
+fn shell_span(c: &mut Criterion) {
+    let mut spec = ViaductSpec::sml(1);
+    spec.girder = GirderSpec::Shell(guideway::viaduct::shell::BoxSection::sml());
+    let one = StraightAlignment {
+        length: 24.768,
+        gauge: 2.24,
+    };
+    let mut g = c.benchmark_group("viaduct_shell");
+    g.sample_size(10);
+    g.bench_function("build_sml_shell_span", |b| {
+        b.iter(|| Viaduct::build(black_box(&spec), &one).unwrap())
+    });
+    g.bench_function("build_and_factor_sml_shell_span", |b| {
+        b.iter(|| {
+            let v = Viaduct::build(black_box(&spec), &one).unwrap();
+            v.k.cholesky("K").unwrap()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    assembly_and_modes,
+    modal_step,
+    direct_step,
+    shell_span
+);
 criterion_main!(benches);

@@ -262,3 +262,26 @@ fn bad_shell_specs_are_errors() {
     bad.web_spacing_top = 3.0;
     assert!(Viaduct::build(&shell_spec(1, bad), &straight(1)).is_err());
 }
+
+#[test]
+fn self_weight_deflection_converges_with_the_mesh() {
+    // Refining across (0.7 → 0.35 m) and along (1 → 2 elements per bracket pitch) the span
+    // changes the midspan deflection by < 2 %, and softens it (a displacement model
+    // converges from the stiff side).
+    let deflection = |b: BoxSection| {
+        let v = Viaduct::build(&shell_spec(1, b), &straight(1)).unwrap();
+        let x = v.static_response(&[], true).unwrap();
+        v.probe_rows(&Probe::GirderMid { span: 1 })
+            .unwrap()
+            .eval(&x)[2]
+    };
+    let c = deflection(coarse());
+    let f = deflection(BoxSection {
+        element_size: 0.35,
+        elements_per_pitch: 2,
+        ..BoxSection::sml()
+    });
+    println!("self-weight midspan: coarse {c:e}, fine {f:e}");
+    assert!(f <= c, "{c} → {f}");
+    assert!((f - c).abs() < 0.02 * f.abs(), "{c} → {f}");
+}

@@ -11,7 +11,8 @@
 //! # Building
 //! - [`ViaductSpec`] (plain serde data): `spans`, `span_length` (SML 24.768 m), `start`
 //!   (arc of the first support), [`GirderSpec`] (`Sml` = calibrated 12.6 t/m, EI 7.1e10 N·m²;
-//!   `SmlLight` = 7 t/m with the same f1; or a user [`BeamSection`]), [`Continuity`],
+//!   `SmlLight` = 7 t/m with the same f1; a user [`BeamSection`]; or `Shell(BoxSection)`, a
+//!   shell box girder, see [`shell`]), [`Continuity`],
 //!   `girder_elements`, `axis_depth`, `bearing_drop`, [`RailSpec`] (`None` or
 //!   [`RailUnits`]: 3.096 m units, 4 brackets, separate beams), [`BearingSpec`] (`Rigid` or
 //!   [`ElasticBearings`]: 4 spring-dampers per girder end), [`PierSpec`], [`DampingSpec`]
@@ -22,6 +23,10 @@
 //!   [`frame_element::FrameElement`]s (Timoshenko, [`timoshenko`]), [`spring::SpringDamper`]s,
 //!   sparse `k`, `m`, `c` ([`sparse::SymCsc`], reduced DOFs after supports and rigid ties,
 //!   see [`dofs`]), `weight` (self-weight loads), and the rail lines ([`rail_map`]).
+//! - Shell girder ([`shell`]): `GirderSpec::Shell(shell::BoxSection::sml())` meshes each
+//!   span with flat shells (`viaduct.shells`, top-slab grid `viaduct.deck`), rails tied at
+//!   the brackets to the deck; `Probe::Deck { span, x, lateral }` reads a top-slab point;
+//!   the girder probes (`GirderMid`, `girder_nodes`) use the bottom-slab centre line.
 //! - Finding points: `girder_midspan(span)`, `pier_top(pier)` (node ids),
 //!   `locate(side, s) -> Option<RailPoint>`, `probe_rows(&Probe)` ([`probe`]),
 //!   `rail_value(side, point, &x)`, `add_loads(&[RailLoad], &mut f)`,
