@@ -285,3 +285,21 @@ fn self_weight_deflection_converges_with_the_mesh() {
     assert!(f <= c, "{c} → {f}");
     assert!((f - c).abs() < 0.02 * f.abs(), "{c} → {f}");
 }
+
+#[test]
+fn elastic_bearings_on_piers_match_the_beam_model() {
+    // SML support: elastic bearings on 10 m piers. The first vertical girder mode of the
+    // shell span against the equivalent beam on the same bearings and piers (3 %).
+    // (Block 8: see the report on the Krylov block size for shell models.)
+    let f1 = |girder: GirderSpec| {
+        let mut spec = ViaductSpec::sml(1);
+        spec.girder = girder;
+        let v = Viaduct::build(&spec, &straight(1)).unwrap();
+        let m = guideway::viaduct::modal::solve_modes(&v.k, &v.m, ModeTarget::Count(8), 8).unwrap();
+        m.frequency(first_vertical(&v, &m))
+    };
+    let shell = f1(GirderSpec::Shell(coarse()));
+    let beam = f1(GirderSpec::Section(coarse().equivalent_beam()));
+    println!("on piers: shell {shell:.3} Hz, beam {beam:.3} Hz");
+    assert!((shell - beam).abs() < 0.03 * beam, "{shell} vs {beam}");
+}
