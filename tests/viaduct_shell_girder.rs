@@ -303,3 +303,43 @@ fn elastic_bearings_on_piers_match_the_beam_model() {
     println!("on piers: shell {shell:.3} Hz, beam {beam:.3} Hz");
     assert!((shell - beam).abs() < 0.03 * beam, "{shell} vs {beam}");
 }
+
+#[test]
+fn direct_stepper_runs_on_the_shell_girder() {
+    use guideway::viaduct::stepper::{StepOptions, Stepper};
+    use std::sync::Arc;
+    let v = Arc::new(Viaduct::build(&shell_spec(1, coarse()), &straight(1)).unwrap());
+    let x = 0.5 * L - 0.387; // the brackets next to midspan
+    let loads: Vec<RailLoad> = [Side::Left, Side::Right]
+        .map(|side| RailLoad {
+            side,
+            s: x,
+            fy: 0.0,
+            fz: -5.0e4,
+        })
+        .to_vec();
+    let rows = v.probe_rows(&Probe::GirderMid { span: 1 }).unwrap();
+    let static_mid = rows.eval(&v.static_response(&loads, false).unwrap())[2];
+    // At rest under the static load, a step changes nothing.
+    let mut st = DirectNewmark::new(v.clone(), StepOptions::new(5e-4)).unwrap();
+    st.set_static(&loads).unwrap();
+    for _ in 0..5 {
+        st.trial(&loads).unwrap();
+        st.commit();
+    }
+    let p = st.probe(&rows);
+    assert!((p.disp[2] - static_mid).abs() < 1e-8 * static_mid.abs());
+    assert!(p.acc[2].abs() < 1e-6);
+    // A suddenly applied load: the first-mode-dominated midspan overshoots to ≈ 2× static
+    // (exactly 2 undamped single-mode; 2 % damping and higher modes give 1.8–2.05).
+    let mut st = DirectNewmark::new(v.clone(), StepOptions::new(5e-4)).unwrap();
+    let mut peak: f64 = 0.0;
+    for _ in 0..200 {
+        st.trial(&loads).unwrap();
+        st.commit();
+        peak = peak.min(st.probe(&rows).disp[2]);
+    }
+    let daf = peak / static_mid;
+    println!("step load: static {static_mid:e}, peak {peak:e}, DAF {daf:.3}");
+    assert!((1.8..2.05).contains(&daf), "dynamic amplification {daf}");
+}
