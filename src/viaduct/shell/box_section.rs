@@ -57,7 +57,7 @@ pub struct Wall {
 pub struct SectionMesh {
     pub points: Vec<[f64; 2]>,
     pub walls: Vec<Wall>,
-    /// Top slab points, left to right... sorted by η: (η, point).
+    /// Top slab points sorted by η (right to left is negative to positive): (η, point).
     pub top: Vec<(f64, usize)>,
     /// Bottom slab centre point (the girder's reference line) and the two bottom corners.
     pub bottom_centre: usize,

@@ -21,8 +21,6 @@ pub enum ShellPart {
     Web { span: usize, web: usize },
     /// Bottom slab.
     BottomSlab { span: usize },
-    /// End diaphragm over a bearing.
-    Diaphragm { span: usize },
     /// Anything else (test meshes).
     Other,
 }
