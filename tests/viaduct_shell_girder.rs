@@ -7,6 +7,7 @@ use guideway::viaduct::modal::{ModeTarget, Modes};
 use guideway::viaduct::shell::BoxSection;
 use guideway::viaduct::*;
 use nalgebra::{Matrix3, Rotation3, Vector3};
+use std::f64::consts::PI;
 
 const L: f64 = 24.768;
 
@@ -342,4 +343,81 @@ fn direct_stepper_runs_on_the_shell_girder() {
     let daf = peak / static_mid;
     println!("step load: static {static_mid:e}, peak {peak:e}, DAF {daf:.3}");
     assert!((1.8..2.05).contains(&daf), "dynamic amplification {daf}");
+}
+
+/// Amplitude of the 463 Hz part of `acc` (samples at `dt`) by least squares on sin/cos.
+fn amplitude(acc: &[f64], dt: f64, f: f64) -> f64 {
+    let w = 2.0 * PI * f;
+    let (mut ss, mut cc, mut sc, mut ys, mut yc) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (i, a) in acc.iter().enumerate() {
+        let t = (i as f64) * dt;
+        let (s, c) = (w * t).sin_cos();
+        ss += s * s;
+        cc += c * c;
+        sc += s * c;
+        ys += a * s;
+        yc += a * c;
+    }
+    let det = ss * cc - sc * sc;
+    let (p, q) = ((ys * cc - yc * sc) / det, (yc * ss - ys * sc) / det);
+    (p * p + q * q).sqrt()
+}
+
+#[test]
+fn bracket_force_at_463_hz_shakes_the_deck_far_more_than_the_beam() {
+    // physics.md §3: a 463 Hz bracket-force ripple gives the deck roughly 0.5–2 m/s² per
+    // kN (0.25–0.5 m concrete plate), an order of magnitude above a beam girder. Drive
+    // one bracket at midspan with 1 kN at 463 Hz (direct Newmark, 20 steps a period,
+    // 30 periods) and fit the 463 Hz amplitude over the last 15 periods (the start-up
+    // transient is not gone, so this is an order-of-magnitude check: 0.2–10 m/s²/kN).
+    use guideway::viaduct::stepper::{StepOptions, Stepper};
+    use std::sync::Arc;
+    let f = 463.0;
+    let dt = 1.0 / (20.0 * f);
+    let x = 15.5 * 0.774;
+    let run = |girder: GirderSpec, probe: Probe| {
+        let mut spec = shell_spec(1, coarse());
+        spec.girder = girder;
+        let v = Arc::new(Viaduct::build(&spec, &straight(1)).unwrap());
+        let rows = v.probe_rows(&probe).unwrap();
+        let mut st = DirectNewmark::new(v, StepOptions::new(dt)).unwrap();
+        let mut acc = Vec::new();
+        for i in 1..=600 {
+            let t = i as f64 * dt;
+            let load = [RailLoad {
+                side: Side::Left,
+                s: x,
+                fy: 0.0,
+                fz: 1.0e3 * (2.0 * PI * f * t).sin(),
+            }];
+            st.trial(&load).unwrap();
+            st.commit();
+            if i > 300 {
+                acc.push(st.probe(&rows).acc[2]);
+            }
+        }
+        amplitude(&acc, dt, f)
+    };
+    let fine = BoxSection {
+        element_size: 0.35,
+        elements_per_pitch: 2,
+        ..BoxSection::sml()
+    };
+    let deck = run(
+        GirderSpec::Shell(fine),
+        Probe::Deck {
+            span: 1,
+            x,
+            lateral: 1.12,
+        },
+    );
+    let beam = run(
+        GirderSpec::Section(fine.equivalent_beam()),
+        Probe::GirderMid { span: 1 },
+    );
+    println!(
+        "463 Hz, 1 kN at a bracket: deck next to it {deck:.3} m/s², beam girder {beam:.4} m/s²"
+    );
+    assert!((0.2..10.0).contains(&deck), "deck {deck} m/s² per kN");
+    assert!(deck > 5.0 * beam, "deck {deck} vs beam {beam}");
 }
