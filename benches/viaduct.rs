@@ -121,6 +121,23 @@ fn shell_span(c: &mut Criterion) {
             v.k.cholesky("K").unwrap()
         })
     });
+    // One direct Newmark step (trial + commit) with two bracket-area poles loaded.
+    let v = Arc::new(Viaduct::build(&spec, &one).unwrap());
+    let mut st = DirectNewmark::new(v, StepOptions::new(1e-4)).unwrap();
+    let loads: Vec<RailLoad> = [Side::Left, Side::Right]
+        .map(|side| RailLoad {
+            side,
+            s: 12.0,
+            fy: 0.0,
+            fz: -1.0e3,
+        })
+        .to_vec();
+    g.bench_function("direct_step_sml_shell_span", |b| {
+        b.iter(|| {
+            st.trial(black_box(&loads)).unwrap();
+            st.commit();
+        })
+    });
     g.finish();
 }
 
