@@ -217,8 +217,11 @@ fn select(all: Modes, target: ModeTarget) -> Modes {
     }
 }
 
-/// Relative residual accepted for a converged mode.
-const TOLERANCE: f64 = 1e-7;
+/// Relative residual ‖Kx − λMx‖/‖Kx‖ accepted for a converged mode. 1e-7 was below the
+/// rounding floor of the shift-invert on stiff models (full SML viaduct, shell decks: one
+/// mode stalled at 7.8e-7 and the basis grew without end); the eigenvalue error is of
+/// the order of the residual squared, so 1e-6 still gives frequencies to ~1e-12.
+const TOLERANCE: f64 = 1e-6;
 
 /// Deterministic pseudo-random start vectors (splitmix64).
 fn start_block(n: usize, b: usize) -> DMatrix<f64> {
