@@ -3,7 +3,9 @@
 //! and bad input (an error, no panic, the session unchanged).
 
 use guideway::channel::Recorder;
-use guideway::session::{OutLine, Session};
+use guideway::session::Session;
+mod common;
+use common::{run, value};
 
 /// Standing PCT constants (EN 12299, physics.md §8), rad/s for the roll velocity.
 const A: f64 = 0.2854;
@@ -12,33 +14,6 @@ const C: f64 = 0.111;
 const D: f64 = 3.64;
 const H: f64 = 2.283;
 const G: f64 = 9.80;
-
-fn run(s: &mut Session, text: &str) -> Vec<String> {
-    let mut lines = Vec::new();
-    s.run_script(text, "test.gw", &mut |l| {
-        if let OutLine::Result(r) = l {
-            lines.push(r.clone())
-        }
-    })
-    .unwrap_or_else(|d| panic!("{d}"));
-    lines
-}
-
-/// The number of `name = value unit`, in the printed unit.
-fn value(lines: &[String], name: &str) -> f64 {
-    let l = lines
-        .iter()
-        .find(|l| l.starts_with(&format!("{name} = ")))
-        .unwrap_or_else(|| panic!("no {name} in {lines:?}"));
-    l.split(" = ")
-        .nth(1)
-        .unwrap()
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap()
-}
 
 fn text<'a>(lines: &'a [String], name: &str) -> &'a str {
     let l = lines

@@ -2,42 +2,11 @@
 //! `type=custom` form build the same matrices as the library presets, and run.
 
 use guideway::session::build::train as tb;
-use guideway::session::{OutLine, Session};
+use guideway::session::Session;
 use guideway::train::presets;
 use guideway::train::MultibodyModel;
-
-fn run(s: &mut Session, text: &str) -> Vec<String> {
-    let mut lines = Vec::new();
-    s.run_script(text, "test.gw", &mut |l| {
-        if let OutLine::Result(r) = l {
-            lines.push(r.clone())
-        }
-    })
-    .unwrap_or_else(|d| panic!("{d}"));
-    lines
-}
-
-fn fails(s: &mut Session, text: &str) -> String {
-    match s.run_script(text, "test.gw", &mut |_| {}) {
-        Ok(()) => panic!("expected an error from {text}"),
-        Err(d) => d.to_string(),
-    }
-}
-
-fn value(lines: &[String], name: &str) -> f64 {
-    let l = lines
-        .iter()
-        .find(|l| l.starts_with(&format!("{name} = ")))
-        .unwrap_or_else(|| panic!("no {name} in {lines:?}"));
-    l.split(" = ")
-        .nth(1)
-        .unwrap()
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap()
-}
+mod common;
+use common::{fails, run, value};
 
 const QUARTER: &str = "\
 vehicle Q type=custom \\

@@ -3,39 +3,8 @@
 //! physics of the study it is built for (Frýba's dynamic amplification of a moving force).
 
 use guideway::session::{OutLine, Session};
-
-fn run(s: &mut Session, text: &str) -> Vec<String> {
-    let mut lines = Vec::new();
-    s.run_script(text, "test.gw", &mut |l| {
-        if let OutLine::Result(r) = l {
-            lines.push(r.clone())
-        }
-    })
-    .unwrap_or_else(|d| panic!("{d}"));
-    lines
-}
-
-fn fails(s: &mut Session, text: &str) -> String {
-    match s.run_script(text, "test.gw", &mut |_| {}) {
-        Ok(()) => panic!("expected an error from {text}"),
-        Err(d) => d.to_string(),
-    }
-}
-
-fn value(lines: &[String], name: &str) -> f64 {
-    let l = lines
-        .iter()
-        .find(|l| l.starts_with(&format!("{name} = ")))
-        .unwrap_or_else(|| panic!("no {name} in {lines:?}"));
-    l.split(" = ")
-        .nth(1)
-        .unwrap()
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap()
-}
+mod common;
+use common::{fails, run, value};
 
 /// A 10 t force (one pole) over a 25 m simply supported Euler-like beam, undamped:
 /// f1 = pi/(2 L^2) sqrt(EI/m) = 3.554 Hz, critical speed 2 f1 L = 177.7 m/s.

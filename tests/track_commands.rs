@@ -1,32 +1,8 @@
 //! Track commands through the session: numbers against closed forms.
 
-use guideway::session::{OutLine, Session};
-
-fn run(s: &mut Session, text: &str) -> Vec<String> {
-    let mut lines = Vec::new();
-    s.run_script(text, "t.gw", &mut |l| {
-        if let OutLine::Result(r) = l {
-            lines.push(r.clone())
-        }
-    })
-    .unwrap_or_else(|d| panic!("{d}"));
-    lines
-}
-
-fn value(lines: &[String], name: &str) -> f64 {
-    let l = lines
-        .iter()
-        .find(|l| l.starts_with(&format!("{name} = ")))
-        .unwrap_or_else(|| panic!("no {name} in {lines:?}"));
-    l.split(" = ")
-        .nth(1)
-        .unwrap()
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap()
-}
+use guideway::session::Session;
+mod common;
+use common::{run, value};
 
 #[test]
 fn sml_transition_midpoint_has_the_peak_rhd_of_the_sinusoid() {

@@ -3,6 +3,8 @@
 //! the nonlinear gap step response against the linear slow pole.
 
 use guideway::session::{Fail, OutLine, Session};
+mod common;
+use common::value;
 
 /// Results and warnings of a script.
 fn run(s: &mut Session, text: &str) -> (Vec<String>, Vec<String>) {
@@ -14,21 +16,6 @@ fn run(s: &mut Session, text: &str) -> (Vec<String>, Vec<String>) {
     })
     .unwrap_or_else(|d| panic!("{d}"));
     (lines, warnings)
-}
-
-fn value(lines: &[String], name: &str) -> f64 {
-    let l = lines
-        .iter()
-        .find(|l| l.starts_with(&format!("{name} = ")))
-        .unwrap_or_else(|| panic!("no {name} in {lines:?}"));
-    l.split(" = ")
-        .nth(1)
-        .unwrap()
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap()
 }
 
 /// Eigenvalues (re, im ≥ 0) of the `eig[i] = re [±im j] 1/s, …` lines.

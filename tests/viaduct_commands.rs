@@ -1,20 +1,11 @@
 //! `modes`: natural frequencies of a viaduct through the session, against the closed
 //! forms of a simply supported span, plus the plot, dry-run and error behaviour.
 
-use guideway::session::{Fail, OutLine, Session};
+use guideway::session::{Fail, Session};
 use guideway::viaduct::BeamSection;
 use std::f64::consts::PI;
-
-fn run(s: &mut Session, text: &str) -> Vec<String> {
-    let mut lines = Vec::new();
-    s.run_script(text, "test.gw", &mut |l| {
-        if let OutLine::Result(r) = l {
-            lines.push(r.clone())
-        }
-    })
-    .unwrap_or_else(|d| panic!("{d}"));
-    lines
-}
+mod common;
+use common::run;
 
 /// (frequency Hz, kind) of every `mode[i].freq = f Hz (kind)` line, in order.
 fn modes(lines: &[String]) -> Vec<(f64, String)> {
