@@ -133,6 +133,26 @@ fn range_of(v: &Spanned<Value>) -> Result<(f64, f64, Option<f64>), CommandError>
     }
 }
 
+/// `COMMAND OBJECT [to "F.csv"]`: the object and the optional output file.
+fn target_and_file<'a>(
+    args: &Args<'a>,
+    missing: &str,
+    example: &str,
+) -> Result<(&'a Spanned<Value>, Option<String>), CommandError> {
+    let (target, rest) = args
+        .values
+        .split_first()
+        .ok_or_else(|| CommandError::at(args.end, missing.to_string()).hint(example.to_string()))?;
+    let file = match rest {
+        [] => None,
+        [w, p] if w.node.word() == Some("to") => Some(path_of(p)?),
+        [x, ..] => {
+            return Err(CommandError::at(x.span, "unexpected value").hint(example.to_string()))
+        }
+    };
+    Ok((*target, file))
+}
+
 pub fn geometry(
     s: &mut Session,
     cmd: &Command,
@@ -140,18 +160,11 @@ pub fn geometry(
     out: &mut Vec<OutLine>,
 ) -> Result<(), Fail> {
     let args = Args::new(cmd, &["at", "range", "speed"])?;
-    let (target, rest) = args.values.split_first().ok_or_else(|| {
-        CommandError::at(args.end, "geometry of which route?").hint("geometry R at=100 m")
-    })?;
-    let file = match rest {
-        [] => None,
-        [w, p] if w.node.word() == Some("to") => Some(path_of(p)?),
-        [x, ..] => {
-            return Err(CommandError::at(x.span, "unexpected value")
-                .hint("geometry R range=0..500 m step 10 m to \"F.csv\"")
-                .into())
-        }
-    };
+    let (target, file) = target_and_file(
+        &args,
+        "geometry of which route?",
+        "geometry R range=0..500 m step 10 m to \"F.csv\"",
+    )?;
     let o = object_of(s, target, Kind::Route)?;
     let route = build::route::build(o)?;
     let v = speed(s, &args)?;
@@ -231,18 +244,11 @@ pub fn sample(
     out: &mut Vec<OutLine>,
 ) -> Result<(), Fail> {
     let args = Args::new(cmd, &["length", "start", "step"])?;
-    let (target, rest) = args.values.split_first().ok_or_else(|| {
-        CommandError::at(args.end, "sample which irregularity?").hint("sample I length=500 m")
-    })?;
-    let file = match rest {
-        [] => None,
-        [w, p] if w.node.word() == Some("to") => Some(path_of(p)?),
-        [x, ..] => {
-            return Err(CommandError::at(x.span, "unexpected value")
-                .hint("sample I length=500 m to \"F.csv\"")
-                .into())
-        }
-    };
+    let (target, file) = target_and_file(
+        &args,
+        "sample which irregularity?",
+        "sample I length=500 m to \"F.csv\"",
+    )?;
     let o = object_of(s, target, Kind::Irregularity)?;
     let length = args.number("length", Dim::LENGTH)?.unwrap_or(500.0);
     let start = args.number("start", Dim::LENGTH)?.unwrap_or(0.0);
