@@ -25,7 +25,7 @@ pub static SPECS: &[CommandSpec] = &[
     CommandSpec {
         name: "bodies",
         synopsis: "bodies [TRAIN]",
-        help: "The multibody model of a train (default: the active one): every body with its mass and its own degrees of freedom, then the totals — bodies, dofs (109 per SML vehicle), levitation and guidance poles.",
+        help: "The multibody model of a train (default: the active one): every body with its mass and its own degrees of freedom, every spring-damper with its stiffness and damping, then the totals — bodies, dofs (109 per SML vehicle), levitation and guidance poles, springs.",
         example: "bodies T",
         run: bodies,
     },
@@ -102,6 +102,16 @@ pub fn bodies(
             }
         )));
     }
+    // The connections: each spring-damper with its stiffness and damping (the preload
+    // that carries the static weight is kept separately).
+    for sp in &model.springs {
+        out.push(OutLine::Result(format!(
+            "{}.k = {} (c = {})",
+            sp.name,
+            format::num(sp.stiffness),
+            format::num(sp.damping)
+        )));
+    }
     let cars = o.value("cars").and_then(|v| v.as_f64()).unwrap_or(1.0);
     let count = |k: PoleKind| train.poles.iter().filter(|p| p.kind == k).count();
     let total_mass: f64 = model.bodies.iter().map(|b| b.mass).sum();
@@ -116,6 +126,7 @@ pub fn bodies(
         format!("lev_poles = {}", count(PoleKind::Levitation)),
         format!("guid_poles = {}", count(PoleKind::Guidance)),
         format!("magnets = {}", train.magnets.len()),
+        format!("springs = {}", model.springs.len()),
         format!("mass = {} kg", format::num(total_mass)),
     ];
     out.extend(lines.into_iter().map(OutLine::Result));
