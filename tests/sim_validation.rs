@@ -66,11 +66,29 @@ struct Run {
     body_acc: Vec<f64>,
 }
 
+/// Distance from the first to the last contact of a vehicle spec, m.
+fn train_length(v: &VehicleSpec) -> f64 {
+    let xs: Vec<f64> = v.contacts.iter().map(|c| c.at[0]).collect();
+    xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - xs.iter().cloned().fold(f64::INFINITY, f64::min)
+}
+
 fn simulate(v: &VehicleSpec, speed: f64, dt: f64, coupling: Coupling) -> Run {
     simulate_with(v, speed, dt, coupling, Scheme::Implicit)
 }
 
 fn simulate_with(v: &VehicleSpec, speed: f64, dt: f64, coupling: Coupling, scheme: Scheme) -> Run {
+    simulate_body(v, "body", speed, dt, coupling, scheme)
+}
+
+fn simulate_body(
+    v: &VehicleSpec,
+    body_name: &str,
+    speed: f64,
+    dt: f64,
+    coupling: Coupling,
+    scheme: Scheme,
+) -> Run {
     let train = Train::build(v, &MagnetSystemSpec::default()).unwrap();
     let viaduct = beam();
     let segs = |n: &[(&str, Option<i64>)]| -> Vec<PathSeg> {
@@ -93,7 +111,7 @@ fn simulate_with(v: &VehicleSpec, speed: f64, dt: f64, coupling: Coupling, schem
         name: "body.az".into(),
         unit: "m/s^2",
         source: ChannelSource::Body {
-            body: train.body("body").unwrap(),
+            body: train.body(body_name).unwrap(),
             component: 2,
             q: Kinematic::Acc,
         },
@@ -116,7 +134,8 @@ fn simulate_with(v: &VehicleSpec, speed: f64, dt: f64, coupling: Coupling, schem
         ..SimOptions::default()
     };
     let mut sim = Simulation::new(train, Some(stepper), None, opts, vec![mid, body]).unwrap();
-    let t_end = (L + 1.0) / speed + 0.4;
+    let length = train_length(v);
+    let t_end = (L + 1.0 + length) / speed + 0.4;
     let mut progress = NoProgress;
     sim.run_until(
         t_end,
@@ -387,5 +406,120 @@ fn the_explicit_scheme_at_the_source_step_agrees_with_the_implicit_one() {
     assert!(
         (ae - ai).abs() < 0.02 * ai,
         "body acceleration peak: explicit {ae:.5}, implicit {ai:.5}"
+    );
+}
+
+/// Reference for a train of identical sprung masses `d` apart (the same modal RK4 as
+/// above, one wheel and one body per vehicle): midspan deflection history.
+fn reference_train(
+    n_veh: usize,
+    d: f64,
+    p: (f64, f64, f64, f64, f64),
+    v: f64,
+    t_end: f64,
+    dt: f64,
+    nmodes: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let (ms, mu, k, c, kc) = p;
+    let s = section();
+    let (ei, m) = (s.e * s.iy, s.rho * s.area);
+    let omega: Vec<f64> = (1..=nmodes)
+        .map(|n| (n as f64 * PI / L).powi(2) * (ei / m).sqrt())
+        .collect();
+    let t_in = 1.0 / v;
+    let delta0 = (ms + mu) * G / kc;
+    let n = nmodes;
+    let size = 2 * n + 4 * n_veh;
+    let deriv = |t: f64, y: &[f64], out: &mut [f64]| {
+        for i in 0..n {
+            out[i] = y[n + i];
+            out[n + i] = -omega[i] * omega[i] * y[i];
+        }
+        for j in 0..n_veh {
+            let x = v * (t - t_in) - j as f64 * d;
+            let on = (0.0..=L).contains(&x);
+            let w: f64 = if on {
+                (0..n)
+                    .map(|i| y[i] * ((i + 1) as f64 * PI * x / L).sin())
+                    .sum()
+            } else {
+                0.0
+            };
+            let o = 2 * n + 4 * j;
+            let (zu, zud, zs, zsd) = (y[o], y[o + 1], y[o + 2], y[o + 3]);
+            let fc = kc * (w - zu + delta0);
+            let fs = k * (zs - zu) + c * (zsd - zud);
+            out[o] = zud;
+            out[o + 1] = (fc - (ms * G - fs) - mu * G) / mu;
+            out[o + 2] = zsd;
+            out[o + 3] = -fs / ms;
+            if on {
+                for i in 0..n {
+                    out[n + i] -= 2.0 / (m * L) * fc * ((i + 1) as f64 * PI * x / L).sin();
+                }
+            }
+        }
+    };
+    let mut y = vec![0.0; size];
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
+        vec![0.0; size],
+        vec![0.0; size],
+        vec![0.0; size],
+        vec![0.0; size],
+        vec![0.0; size],
+    );
+    let (mut ts, mut mids) = (Vec::new(), Vec::new());
+    let steps = (t_end / dt).round() as usize;
+    for i in 0..=steps {
+        let t = i as f64 * dt;
+        ts.push(t);
+        mids.push(
+            (0..n)
+                .map(|j| y[j] * ((j + 1) as f64 * PI / 2.0).sin())
+                .sum::<f64>(),
+        );
+        deriv(t, &y, &mut k1);
+        for j in 0..size {
+            tmp[j] = y[j] + 0.5 * dt * k1[j];
+        }
+        deriv(t + 0.5 * dt, &tmp, &mut k2);
+        for j in 0..size {
+            tmp[j] = y[j] + 0.5 * dt * k2[j];
+        }
+        deriv(t + 0.5 * dt, &tmp, &mut k3);
+        for j in 0..size {
+            tmp[j] = y[j] + dt * k3[j];
+        }
+        deriv(t + dt, &tmp, &mut k4);
+        for j in 0..size {
+            y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+    }
+    (ts, mids)
+}
+
+#[test]
+fn a_train_of_sprung_masses_matches_the_reference_integration() {
+    let p = (20_000.0, 2_000.0, 2e6, 2e4, 2e9);
+    let (n_veh, d, v) = (3, 10.0, 50.0);
+    let veh = vehicle(p.0, p.1, p.2, p.3, p.4).repeat(n_veh, d);
+    let run = simulate_body(
+        &veh,
+        "v1.body",
+        v,
+        5e-5,
+        Coupling::Flexible,
+        Scheme::Implicit,
+    );
+    let t_end = *run.t.last().unwrap();
+    let (rt, rmid) = reference_train(n_veh, d, p, v, t_end, 5e-6, 15);
+    let scale = peak_abs(&rmid);
+    let mut err = 0.0f64;
+    for (t, y) in run.t.iter().zip(&run.mid) {
+        err = err.max((y - sample_at(&rt, &rmid, *t)).abs());
+    }
+    assert!(
+        err < 0.015 * scale,
+        "midspan: max error {err:.3e} m vs peak {scale:.3e} m"
     );
 }
