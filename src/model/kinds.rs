@@ -482,7 +482,8 @@ const VIADUCT_KEYS: &[KeySpec] = &[
     int("spans", 5, 1, 200, "number of spans"),
     num("start", L, "m", Def::Num(0.0), 0.0, INF, "arc position of the first span's start on the route"),
     num("span", L, "m", Def::Num(24.768), 1.0, 200.0, "span length (SML: 8 functional units of 3.096 m)"),
-    choice("girder", &["sml", "sml-light", "user"], Def::Word("sml"), "girder section: calibrated SML equivalent beam (12.6 t/m), the lighter 7 t/m reading, or user"),
+    choice("girder", &["sml", "sml-light", "shell", "user"], Def::Word("sml"), "girder section: calibrated SML equivalent beam (12.6 t/m), the lighter 7 t/m reading, shell (the SML box girder as flat shells: 1.6 m deep, 2.8 m top slab, slabs 0.40/0.30 m, webs 0.40 m, 7.1 t/m, f1 about 6 Hz; deck[n].* channels; runs with method=direct), or user"),
+    choice("mesh", &["fine", "coarse"], Def::Word("fine"), "shell girder mesh: fine (0.35 m across, 2 elements per bracket pitch) or coarse (0.7 m, 1 per pitch: faster, softer local deck)"),
     num("mass", MPL, "t/m", Def::None, 0.0, INF, "user girder mass per length"),
     num("ei", EI, "N*m^2", Def::None, 0.0, INF, "user girder vertical bending stiffness"),
     num("e", P, "GPa", Def::Num(39e9), 0.0, INF, "concrete Young's modulus"),
@@ -502,7 +503,7 @@ const VIADUCT_KEYS: &[KeySpec] = &[
     choice("damping", &["rayleigh", "source"], Def::Word("rayleigh"), "Rayleigh from (zeta, f1, f2), or the source's printed alpha = 0.2368, beta = 8.8e-5"),
     int("elements", 4, 1, 64, "girder elements per functional unit (mesh density)"),
     num("cutoff", F, "Hz", Def::Num(1000.0), 1.0, INF, "modal cut-off frequency"),
-    choice("method", &["direct", "modal"], Def::Word("direct"), "time integration: direct implicit Newmark (sparse Cholesky, factored once) or modal superposition with static correction"),
+    choice("method", &["direct", "modal"], Def::Word("direct"), "time integration: direct implicit Newmark (sparse Cholesky, factored once) or modal superposition with static correction (girder=shell needs direct)"),
 ];
 
 const ROUTE_KEYS: &[KeySpec] = &[

@@ -8,7 +8,11 @@
 //!   poles), `force` (sum), `current` (mean);
 //! - `pole[p].gap|force|current|voltage` — pole p of the whole train;
 //! - `girder[n].mid.Q` — midspan of girder n (track frame); `pier[n].top.Q`;
-//!   `rail.left.at(S).Q`, `rail.right.at(S).Q` — the rail at arc length S.
+//!   `rail.left.at(S).Q`, `rail.right.at(S).Q` — the rail at arc length S;
+//! - shell girders only (`girder=shell`): `deck[n].mid.Q` — top slab of span n at
+//!   midspan on the centreline (between the rails); `deck[n].bracket.Q` — the top-slab
+//!   node under the left rail at the bracket nearest midspan; `deck[n].at(X).Q` — top
+//!   slab on the centreline X m from the span start (track frame).
 //!
 //! Body quantities Q: `ux uy uz` (m), `roll pitch yaw` or `rx ry rz` (rad); rates
 //! `vx vy vz` (m/s), `roll_rate pitch_rate yaw_rate` (rad/s); accelerations
@@ -253,13 +257,99 @@ pub fn resolve(
             let n = one(name, &segs[0], "pier")?;
             viaduct_channel(name, viaduct, Probe::PierTop { pier: n.max(0) as usize }, q)
         }
+        ["deck", point @ ("mid" | "bracket" | "at"), q] => {
+            let n = one(name, &segs[0], "deck")?;
+            let probe = deck_probe(name, viaduct, n, point, segs[1].arg)?;
+            viaduct_channel(name, viaduct, probe, q)
+        }
         ["rail", side @ ("left" | "right"), "at", q] => {
             let s = segs[2].arg.ok_or_else(|| format!("'{name}': give the arc length, e.g. rail.left.at(120 m).uz"))?;
             let side = if *side == "left" { Side::Left } else { Side::Right };
             viaduct_channel(name, viaduct, Probe::Rail { side, s }, q)
         }
         _ => Err(format!(
-            "'{name}' is not a channel of this model (last part '{last}'); channels: car[i].Q, bogie[i,j].Q, magnet[m].lev.left.Q, pole[p].gap, girder[n].mid.Q, pier[n].top.Q, rail.left.at(S).Q (help channels)"
+            "'{name}' is not a channel of this model (last part '{last}'); channels: car[i].Q, bogie[i,j].Q, magnet[m].lev.left.Q, pole[p].gap, girder[n].mid.Q, pier[n].top.Q, rail.left.at(S).Q, deck[n].mid.Q (help channels)"
         )),
     }
+}
+
+/// The deck probe of `deck[n].mid|bracket|at(X)`; beam girders are refused by name.
+fn deck_probe(
+    name: &str,
+    viaduct: Option<&Viaduct>,
+    n: i64,
+    point: &str,
+    arg: Option<f64>,
+) -> Result<Probe, String> {
+    let v = viaduct
+        .ok_or_else(|| format!("'{name}': this run has no flexible viaduct (rigid guideway)"))?;
+    if v.deck.is_empty() {
+        return Err(format!(
+            "'{name}': deck channels need girder=shell (this viaduct has a beam girder; use girder[n].mid.Q)"
+        ));
+    }
+    if n < 1 || n as usize > v.deck.len() {
+        return Err(format!("'{name}': spans are numbered 1..{}", v.deck.len()));
+    }
+    let span = n as usize;
+    let (s0, s1) = v.span_range(span).map_err(|e| format!("'{name}': {e}"))?;
+    let l = s1 - s0;
+    match point {
+        "mid" => Ok(Probe::Deck {
+            span,
+            x: 0.5 * l,
+            lateral: 0.0,
+        }),
+        "at" => {
+            let x = arg.ok_or_else(|| {
+                format!("'{name}': give the distance from the span start, e.g. deck[1].at(6 m).az")
+            })?;
+            if !(0.0..=l).contains(&x) {
+                return Err(format!("'{name}': X = {x} m is off the span (0..{l:.3} m)"));
+            }
+            Ok(Probe::Deck {
+                span,
+                x,
+                lateral: 0.0,
+            })
+        }
+        _ => bracket_probe(name, v, span, s0, l),
+    }
+}
+
+/// The top-slab point under the left rail at the bracket nearest midspan: the bracket
+/// station of the rail units, and the deck line nearest (horizontally) to the rail node.
+fn bracket_probe(name: &str, v: &Viaduct, span: usize, s0: f64, l: f64) -> Result<Probe, String> {
+    let crate::viaduct::RailSpec::Units(u) = v.spec.rails else {
+        return Err(format!(
+            "'{name}': deck[n].bracket needs rail units (rails=units)"
+        ));
+    };
+    let pitch = u.unit_length / u.brackets as f64;
+    // Brackets sit mid-pitch: x = (k + 1/2) pitch.
+    let k = (0.5 * l / pitch - 0.5).round().max(0.0);
+    let x = (k + 0.5) * pitch;
+    let line = &v.rails[0];
+    let p = line.locate(s0 + x).ok_or_else(|| {
+        format!(
+            "'{name}': no left rail at the bracket (arc {:.3} m)",
+            s0 + x
+        )
+    })?;
+    let rail_node = v.elements[line.carriers[p.carrier].element].nodes[0];
+    let rail_pos = v.dofs.nodes[rail_node].position;
+    let deck = &v.deck[span - 1];
+    let mut best = (f64::INFINITY, 0.0);
+    for &eta in &deck.lateral {
+        let q = v.dofs.nodes[deck.nearest(s0 + x, eta)].position;
+        let d = ((q.x - rail_pos.x).powi(2) + (q.y - rail_pos.y).powi(2)).sqrt();
+        if d < best.0 {
+            best = (d, eta);
+        }
+    }
+    Ok(Probe::Deck {
+        span,
+        x,
+        lateral: best.1,
+    })
 }

@@ -6,6 +6,7 @@ use crate::track::Alignment;
 use crate::viaduct::modal::ModeTarget;
 use crate::viaduct::modal_stepper::{ModalOptions, ModalStepper};
 use crate::viaduct::newmark_direct::DirectNewmark;
+use crate::viaduct::shell::BoxSection;
 use crate::viaduct::spec::{
     BearingSpec, ElasticBearings, GirderSpec, PierSpec, RailSpec, RailUnits,
 };
@@ -26,6 +27,14 @@ fn err(o: &Object, msg: impl std::fmt::Display) -> CommandError {
 fn girder(o: &Object) -> Result<GirderSpec, CommandError> {
     Ok(match o.word("girder").as_deref() {
         Some("sml-light") => GirderSpec::SmlLight,
+        Some("shell") => {
+            let mut b = BoxSection::sml();
+            if o.word("mesh").as_deref() == Some("coarse") {
+                b.element_size = 0.7;
+                b.elements_per_pitch = 1;
+            }
+            GirderSpec::Shell(b)
+        }
         Some("user") => {
             let base = BeamSection::sml_girder();
             let (e, g, rho) = (
@@ -144,7 +153,14 @@ pub fn stepper(
             .map_err(|e| err(o, e))?;
         return Ok(Box::new(cd));
     }
+    // The modal stepper can stall on shell models (thousands of closely spaced local
+    // deck modes below the cut-off): shell girders step directly.
+    let shell = o.word("girder").as_deref() == Some("shell");
+    if shell && o.word("method").as_deref() == Some("modal") {
+        return Err(err(o, "girder=shell needs method=direct (the modal stepper stalls on the many local deck modes); drop method=modal"));
+    }
     Ok(match o.word("method").as_deref() {
+        _ if shell => Box::new(DirectNewmark::new(v, step).map_err(|e| err(o, e))?),
         Some("direct") => Box::new(DirectNewmark::new(v, step).map_err(|e| err(o, e))?),
         _ => {
             let cutoff = o.f64("cutoff").unwrap_or(1000.0);

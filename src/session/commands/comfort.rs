@@ -95,9 +95,10 @@ pub static SPECS: &[CommandSpec] = &[
     },
     CommandSpec {
         name: "check",
-        synopsis: "check deck-acceleration CHANNEL … [limit=3.5 m/s^2 | track=ballasted|direct] [cutoff=30 Hz]",
+        synopsis: "check deck-acceleration [VIADUCT | CHANNEL …] [limit=3.5 m/s^2 | track=ballasted|direct] [cutoff=30 Hz]",
         help: "EN 1990 A2 deck acceleration check: peak |a| after a zero-phase low-pass at the cut-off (max(30 Hz, 1.5 f1, f3)), \
-               utilisation = peak/limit, pass or fail, per channel (3.5 m/s² ballasted, 5 m/s² direct fastening). Kept as CHANNEL.peak, CHANNEL.utilisation.",
+               utilisation = peak/limit, pass or fail, per channel (3.5 m/s² ballasted, 5 m/s² direct fastening). Kept as CHANNEL.peak, CHANNEL.utilisation. \
+               Without channels (or with the viaduct's name): one line per span of the last run, from deck[n].mid.az (girder=shell) or else girder[n].mid.az, kept as span[n].peak, span[n].t_peak, span[n].utilisation.",
         example: "check deck-acceleration girder[3].mid.az limit=3.5 m/s^2",
         run: check,
     },
@@ -1491,11 +1492,11 @@ pub fn check(
     let example = "check deck-acceleration girder[3].mid.az limit=3.5 m/s^2";
     first_word_is(&args, "deck-acceleration", cmd, example)?;
     let chans = &args.values[1..];
-    if chans.is_empty() {
-        return Err(CommandError::at(args.end, "which channels?")
-            .hint(format!("e.g. {example}"))
-            .into());
-    }
+    let per_span = match chans {
+        [] => true,
+        [v] => matches!(&v.node, Value::Path(p) if !p.text.contains('.')),
+        _ => false,
+    };
     let track = choice(&args, "track", &["ballasted", "direct"])?;
     let limit = match (args.number("limit", Dim::ACCELERATION)?, track) {
         (Some(_), Some(_)) => {
@@ -1508,8 +1509,16 @@ pub fn check(
         (None, _) => DeckTrack::Ballasted.limit(),
     };
     let cutoff = args.number("cutoff", Dim::FREQUENCY)?.unwrap_or(30.0);
+    if per_span {
+        if let Some(v) = chans.first() {
+            viaduct_named(s, v)?;
+        }
+    }
     if s.dry_run {
         return Ok(());
+    }
+    if per_span {
+        return check_spans(s, args.end, limit, cutoff, out);
     }
     let mut results = Results::new("check");
     let mut verdicts = Vec::new();
@@ -1550,6 +1559,94 @@ pub fn check(
                 format::with_unit(limit, "m/s^2")
             )));
         }
+    }
+    results.record(s);
+    Ok(())
+}
+
+/// The viaduct object a per-span `check` names (the run's spans are the channels').
+fn viaduct_named(s: &Session, v: &Spanned<Value>) -> Result<(), CommandError> {
+    let Value::Path(p) = &v.node else {
+        return Err(CommandError::at(
+            v.span,
+            "expected a viaduct name or channels",
+        ));
+    };
+    match s.state.model.get(&p.text) {
+        Some(o) if o.kind == crate::model::Kind::Viaduct => Ok(()),
+        _ => Err(CommandError::at(v.span, format!("'{}' is not a viaduct", p.text))
+            .hint("check deck-acceleration V limit=3.5 m/s^2 (V a viaduct), or give channels like deck[2].mid.az")),
+    }
+}
+
+/// The span of a recorded midspan acceleration: `deck[n].mid.az` (shell) or
+/// `girder[n].mid.az` (beam); the bool says deck.
+fn span_channel(name: &str) -> Option<(usize, bool)> {
+    let (deck, rest) = if let Some(r) = name.strip_prefix("deck[") {
+        (true, r)
+    } else {
+        (false, name.strip_prefix("girder[")?)
+    };
+    let n = rest.strip_suffix("].mid.az")?.parse().ok()?;
+    Some((n, deck))
+}
+
+/// `check deck-acceleration [V]`: one line per span with a recorded midspan
+/// acceleration of the last run (the deck channel when both are recorded).
+fn check_spans(
+    s: &mut Session,
+    end: Span,
+    limit: f64,
+    cutoff: f64,
+    out: &mut Vec<OutLine>,
+) -> Result<(), Fail> {
+    let mut spans: std::collections::BTreeMap<usize, (String, bool)> = Default::default();
+    for name in s.state.channels.names() {
+        if let Some((n, deck)) = span_channel(name) {
+            let e = spans.entry(n).or_insert((name.to_string(), deck));
+            if deck && !e.1 {
+                *e = (name.to_string(), deck);
+            }
+        }
+    }
+    if spans.is_empty() {
+        return Err(CommandError::at(end, "no span accelerations recorded")
+            .hint("probe deck[n].mid.az (girder=shell) or girder[n].mid.az for the spans, then run")
+            .into());
+    }
+    out.push(OutLine::Info(format!(
+        "limit {}, low-pass {}",
+        format::with_unit(limit, "m/s^2"),
+        format::with_unit(cutoff, "Hz")
+    )));
+    let mut results = Results::new("check spans");
+    let mut failed = Vec::new();
+    for (n, (name, _)) in &spans {
+        let c = s.state.channels.get(name).expect("listed above");
+        let dt = uniform_dt(&c, end)?;
+        let r = deck_acceleration_check(&c.series.values, dt, cutoff, limit)
+            .map_err(|e| analysis_error(e, end))?;
+        let t = c.group.time[0] + r.peak.time;
+        let peak = r.peak.value.abs();
+        out.push(OutLine::Result(format!(
+            "span[{n}] {name}: peak = {} at t = {}, utilisation = {}, {}",
+            format::with_unit(peak, "m/s^2"),
+            format::with_unit(t, "s"),
+            format::with_unit(r.utilisation, "%"),
+            if r.passes { "pass" } else { "fail" }
+        )));
+        results.add(format!("span[{n}].peak"), peak, "m/s^2");
+        results.add(format!("span[{n}].t_peak"), t, "s");
+        results.add(format!("span[{n}].utilisation"), r.utilisation, "%");
+        if !r.passes {
+            failed.push(*n);
+        }
+    }
+    if !failed.is_empty() {
+        out.push(OutLine::Warning(format!(
+            "spans {failed:?}: peak deck acceleration above {}",
+            format::with_unit(limit, "m/s^2")
+        )));
     }
     results.record(s);
     Ok(())
