@@ -1494,7 +1494,10 @@ pub fn check(
     let chans = &args.values[1..];
     let per_span = match chans {
         [] => true,
-        [v] => matches!(&v.node, Value::Path(p) if !p.text.contains('.')),
+        // A word that is not a recorded channel (e.g. a signal named `deck`) is a viaduct.
+        [v] => {
+            matches!(&v.node, Value::Path(p) if !p.text.contains('.') && s.state.channels.get(&p.text).is_none())
+        }
         _ => false,
     };
     let track = choice(&args, "track", &["ballasted", "direct"])?;
@@ -1509,7 +1512,8 @@ pub fn check(
         (None, _) => DeckTrack::Ballasted.limit(),
     };
     let cutoff = args.number("cutoff", Dim::FREQUENCY)?.unwrap_or(30.0);
-    if per_span {
+    // (A dry run has no channels, so a word there may still be a signal's name.)
+    if per_span && !s.dry_run {
         if let Some(v) = chans.first() {
             viaduct_named(s, v)?;
         }
