@@ -9,9 +9,64 @@ use super::probe::{ProbeRows, ProbeState};
 use super::rail_map::{RailLoad, RailState};
 use super::sparse::{Factor, SymCsc};
 use super::stepper::{Newmark, StepOptions, Stepper};
-use super::structure::Viaduct;
+use super::structure::{side_index, Viaduct};
 use crate::track::Side;
 use std::sync::Arc;
+
+/// Shape coefficients of one located pole: side, carrier, (cy, cz) on the row DOFs and
+/// the static rail displacement there. Pole positions are fixed within a step while the
+/// trial is repeated about three times, so they are computed once per step.
+#[derive(Debug, Clone)]
+struct PoleShape {
+    side: usize,
+    carrier: usize,
+    cy: [f64; 10],
+    cz: [f64; 10],
+    static_disp: [f64; 2],
+}
+
+/// Per-step cache of [`PoleShape`]s, keyed on the pole positions it was built for.
+#[derive(Debug, Clone, Default)]
+struct PoleCache {
+    key: Vec<(Side, f64)>,
+    shapes: Vec<Option<PoleShape>>,
+}
+
+impl PoleCache {
+    fn matches<'a>(&self, mut points: impl ExactSizeIterator<Item = (Side, f64)> + 'a) -> bool {
+        points.len() == self.key.len()
+            && self.key.iter().all(|&(side, s)| {
+                points
+                    .next()
+                    .is_some_and(|(ps, pss)| ps == side && pss.to_bits() == s.to_bits())
+            })
+    }
+
+    fn rebuild(
+        &mut self,
+        via: &Viaduct,
+        static_u: Option<&[f64]>,
+        points: impl Iterator<Item = (Side, f64)>,
+    ) {
+        self.key.clear();
+        self.shapes.clear();
+        for (side, s) in points {
+            self.key.push((side, s));
+            self.shapes.push(via.locate(side, s).map(|p| {
+                let si = side_index(side);
+                let (cy, cz) = via.rails[si].carriers[p.carrier].coefficients(p.xi);
+                let static_disp = static_u.map_or([0.0; 2], |su| via.rail_value(side, p, su));
+                PoleShape {
+                    side: si,
+                    carrier: p.carrier,
+                    cy,
+                    cz,
+                    static_disp,
+                }
+            }));
+        }
+    }
+}
 
 /// Displacement, velocity, acceleration (reduced DOFs).
 #[derive(Debug, Clone)]
@@ -42,6 +97,9 @@ pub struct DirectNewmark {
     history: Vec<f64>,
     static_u: Option<Vec<f64>>,
     time: f64,
+    /// Work vectors of [`Self::form_history`] (no allocation per step).
+    work: [Vec<f64>; 3],
+    poles: PoleCache,
 }
 
 impl DirectNewmark {
@@ -65,6 +123,8 @@ impl DirectNewmark {
             history: vec![0.0; n],
             static_u,
             time: 0.0,
+            work: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            poles: PoleCache::default(),
         };
         s.form_history();
         Ok(s)
@@ -80,14 +140,16 @@ impl DirectNewmark {
         let n = self.viaduct.n_dofs();
         let c = &self.committed;
         let nm = self.nm;
-        let xm: Vec<f64> = (0..n)
-            .map(|i| nm.a0 * c.u[i] + nm.a2 * c.v[i] + c.a[i])
-            .collect();
-        let xc: Vec<f64> = (0..n).map(|i| nm.a1 * c.u[i] + c.v[i]).collect();
-        let mut tmp = vec![0.0; n];
-        self.viaduct.m.mul_vec(&xm, &mut self.history);
-        self.viaduct.c.mul_vec(&xc, &mut tmp);
-        for (h, t) in self.history.iter_mut().zip(&tmp) {
+        let [xm, xc, tmp] = &mut self.work;
+        xm.clear();
+        xm.extend((0..n).map(|i| nm.a0 * c.u[i] + nm.a2 * c.v[i] + c.a[i]));
+        xc.clear();
+        xc.extend((0..n).map(|i| nm.a1 * c.u[i] + c.v[i]));
+        tmp.clear();
+        tmp.resize(n, 0.0);
+        self.viaduct.m.mul_vec(xm, &mut self.history);
+        self.viaduct.c.mul_vec(xc, tmp);
+        for (h, t) in self.history.iter_mut().zip(tmp.iter()) {
             *h += t;
         }
     }
@@ -116,7 +178,17 @@ impl Stepper for DirectNewmark {
         let mut rhs = std::mem::take(&mut self.trial.u);
         rhs.clear();
         rhs.extend_from_slice(&self.history);
-        self.viaduct.add_loads(loads, &mut rhs);
+        if !self.poles.matches(loads.iter().map(|l| (l.side, l.s))) {
+            let su = self.static_u.as_deref();
+            self.poles
+                .rebuild(&self.viaduct, su, loads.iter().map(|l| (l.side, l.s)));
+        }
+        for (l, shape) in loads.iter().zip(&self.poles.shapes) {
+            if let Some(p) = shape {
+                let c = &self.viaduct.rails[p.side].carriers[p.carrier];
+                Viaduct::add_load_with(c, &p.cy, &p.cz, l.fy, l.fz, &mut rhs);
+            }
+        }
         self.factor.solve_in_place(&mut rhs);
         let c = &self.committed;
         let t = &mut self.trial;
@@ -159,6 +231,27 @@ impl Stepper for DirectNewmark {
             disp,
             vel: self.viaduct.rail_value(side, p, &self.trial.v),
         }
+    }
+
+    fn rail_states(&self, points: &[(Side, f64)], out: &mut Vec<RailState>) {
+        out.clear();
+        if !self.poles.matches(points.iter().copied()) {
+            out.extend(points.iter().map(|&(side, s)| self.rail_state(side, s)));
+            return;
+        }
+        out.extend(self.poles.shapes.iter().map(|shape| match shape {
+            None => RailState::default(),
+            Some(p) => {
+                let c = &self.viaduct.rails[p.side].carriers[p.carrier];
+                let [mut disp, vel] =
+                    Viaduct::rail_values_with(c, &p.cy, &p.cz, [&self.trial.u, &self.trial.v]);
+                if self.static_u.is_some() {
+                    disp[0] += p.static_disp[0];
+                    disp[1] += p.static_disp[1];
+                }
+                RailState { disp, vel }
+            }
+        }));
     }
 
     fn probe(&self, rows: &ProbeRows) -> ProbeState {

@@ -4,7 +4,7 @@
 use super::dofs::DofMap;
 use super::error::ViaductError;
 use super::frame_element::FrameElement;
-use super::rail_map::{RailLine, RailLoad, RailPoint, ROW_DOFS};
+use super::rail_map::{Carrier, RailLine, RailLoad, RailPoint, ROW_DOFS};
 use super::shell::{DeckGrid, ShellElement};
 use super::sparse::SymCsc;
 use super::spec::ViaductSpec;
@@ -103,6 +103,48 @@ impl Viaduct {
                 }
             }
         }
+    }
+
+    /// Add one rail load (fy, fz) with precomputed carrier coefficients to `f` (the body
+    /// of [`Self::add_loads`], same operation order).
+    #[inline]
+    pub fn add_load_with(
+        c: &Carrier,
+        cy: &[f64; 10],
+        cz: &[f64; 10],
+        fy: f64,
+        fz: f64,
+        f: &mut [f64],
+    ) {
+        for k in 0..ROW_DOFS.len() {
+            let g = cy[k] * fy + cz[k] * fz;
+            if g != 0.0 {
+                for &(i, w) in c.row(k) {
+                    f[i] += w * g;
+                }
+            }
+        }
+    }
+
+    /// [`Self::rail_value`] with precomputed coefficients, for two vectors in one pass
+    /// over the carrier's rows (same operation order per vector).
+    #[inline]
+    pub fn rail_values_with(
+        c: &Carrier,
+        cy: &[f64; 10],
+        cz: &[f64; 10],
+        x: [&[f64]; 2],
+    ) -> [[f64; 2]; 2] {
+        let mut out = [[0.0; 2]; 2];
+        for k in 0..ROW_DOFS.len() {
+            let row = c.row(k);
+            for (o, xv) in out.iter_mut().zip(x) {
+                let d: f64 = row.iter().map(|&(i, w)| w * xv[i]).sum();
+                o[0] += cy[k] * d;
+                o[1] += cz[k] * d;
+            }
+        }
+        out
     }
 
     /// Track-frame rail displacement [y, z] at a located point for the reduced vector `x`.
