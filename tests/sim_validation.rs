@@ -275,13 +275,7 @@ fn reference_sprung_mass(
     };
     let size = 2 * n + 4;
     let mut y = vec![0.0; size];
-    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
-        vec![0.0; size],
-        vec![0.0; size],
-        vec![0.0; size],
-        vec![0.0; size],
-        vec![0.0; size],
-    );
+    let mut work: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; size]);
     let mut out = Run {
         t: Vec::new(),
         mid: Vec::new(),
@@ -299,22 +293,7 @@ fn reference_sprung_mass(
                 .sum::<f64>(),
         );
         out.body_acc.push(acc[2 * n + 3]);
-        deriv(t, &y, &mut k1);
-        for j in 0..size {
-            tmp[j] = y[j] + 0.5 * dt * k1[j];
-        }
-        deriv(t + 0.5 * dt, &tmp, &mut k2);
-        for j in 0..size {
-            tmp[j] = y[j] + 0.5 * dt * k2[j];
-        }
-        deriv(t + 0.5 * dt, &tmp, &mut k3);
-        for j in 0..size {
-            tmp[j] = y[j] + dt * k3[j];
-        }
-        deriv(t + dt, &tmp, &mut k4);
-        for j in 0..size {
-            y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        }
+        rk4_step(&deriv, t, dt, &mut y, &mut work);
     }
     out
 }
@@ -461,13 +440,7 @@ fn reference_train(
         }
     };
     let mut y = vec![0.0; size];
-    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
-        vec![0.0; size],
-        vec![0.0; size],
-        vec![0.0; size],
-        vec![0.0; size],
-        vec![0.0; size],
-    );
+    let mut work: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; size]);
     let (mut ts, mut mids) = (Vec::new(), Vec::new());
     let steps = (t_end / dt).round() as usize;
     for i in 0..=steps {
@@ -478,22 +451,7 @@ fn reference_train(
                 .map(|j| y[j] * ((j + 1) as f64 * PI / 2.0).sin())
                 .sum::<f64>(),
         );
-        deriv(t, &y, &mut k1);
-        for j in 0..size {
-            tmp[j] = y[j] + 0.5 * dt * k1[j];
-        }
-        deriv(t + 0.5 * dt, &tmp, &mut k2);
-        for j in 0..size {
-            tmp[j] = y[j] + 0.5 * dt * k2[j];
-        }
-        deriv(t + 0.5 * dt, &tmp, &mut k3);
-        for j in 0..size {
-            tmp[j] = y[j] + dt * k3[j];
-        }
-        deriv(t + dt, &tmp, &mut k4);
-        for j in 0..size {
-            y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        }
+        rk4_step(&deriv, t, dt, &mut y, &mut work);
     }
     (ts, mids)
 }
@@ -522,4 +480,33 @@ fn a_train_of_sprung_masses_matches_the_reference_integration() {
         err < 0.015 * scale,
         "midspan: max error {err:.3e} m vs peak {scale:.3e} m"
     );
+}
+
+/// One classical Runge–Kutta step of y' = f(t, y); `work` holds four stage vectors and
+/// a temporary of the size of y.
+fn rk4_step(
+    f: &dyn Fn(f64, &[f64], &mut [f64]),
+    t: f64,
+    dt: f64,
+    y: &mut [f64],
+    work: &mut [Vec<f64>; 5],
+) {
+    let n = y.len();
+    let [k1, k2, k3, k4, tmp] = work;
+    f(t, y, k1);
+    for j in 0..n {
+        tmp[j] = y[j] + 0.5 * dt * k1[j];
+    }
+    f(t + 0.5 * dt, tmp, k2);
+    for j in 0..n {
+        tmp[j] = y[j] + 0.5 * dt * k2[j];
+    }
+    f(t + 0.5 * dt, tmp, k3);
+    for j in 0..n {
+        tmp[j] = y[j] + dt * k3[j];
+    }
+    f(t + dt, tmp, k4);
+    for j in 0..n {
+        y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+    }
 }
