@@ -701,11 +701,10 @@ const SOLVER_KEYS: &[KeySpec] = &[
     num("dt", T, "s", Def::Num(1e-4), 1e-8, 1.0, "time step"),
     choice(
         "method",
-        &["newmark", "hht", "central"],
+        &["newmark", "central"],
         Def::Word("newmark"),
-        "implicit Newmark (average acceleration), HHT-alpha, or explicit central difference",
+        "implicit Newmark (average acceleration), or explicit central difference (the source's scheme, dt ≈ 4e-6 s)",
     ),
-    num("alpha", ONE, "", Def::Num(-0.05), -0.333, 0.0, "HHT alpha"),
     num(
         "tol",
         ONE,

@@ -30,8 +30,7 @@ use crate::channel::{ChannelRef, ChannelSet, Recorder};
 use crate::lang::ast::{Command, Number, Span, Spanned, Value};
 use crate::lang::units::Dim;
 use crate::lang::{suggest, CommandError};
-use crate::output::{csv, write_atomic, Figure, Line, Mark};
-use std::path::Path;
+use crate::output::{Figure, Line, Mark};
 
 /// The comfort and alignment commands.
 pub static SPECS: &[CommandSpec] = &[
@@ -1160,14 +1159,7 @@ pub fn design(
     print_table(&rows, pname, punit, out);
     if let Some(path) = &csv_path {
         let (header, data) = csv_table(&rows, pname, punit);
-        let text =
-            csv::table_to_csv(&header, &data).map_err(|e| CommandError::new(e.to_string()))?;
-        write_atomic(Path::new(path), text.as_bytes())
-            .map_err(|e| CommandError::new(e.to_string()))?;
-        out.push(OutLine::Info(format!(
-            "wrote {} rows to {path}",
-            rows.len()
-        )));
+        super::plotting::write_table(&header, &data, &path, out)?;
     }
     if let Some(path) = &svg_path {
         write_figure(&table_figure(&rows, vs, p.method, pname, punit), path, out)?;

@@ -8,7 +8,7 @@ use crate::lang::ast::Command;
 use crate::lang::units::Dim;
 use crate::lang::CommandError;
 use crate::model::Kind;
-use crate::output::{render_svg, write_atomic, Figure, Line, VLine};
+use crate::output::{write_atomic, Figure, Line, VLine};
 use std::path::Path;
 
 /// A file name made from a channel name: `girder[2].mid.az` → `girder_2_.mid.az`.
@@ -32,12 +32,40 @@ fn label(name: &str, unit: &str) -> String {
     }
 }
 
-/// Write an SVG and report where.
-pub fn write_figure(fig: &Figure, path: &str, out: &mut Vec<OutLine>) -> Result<(), CommandError> {
-    let svg = render_svg(fig).map_err(|e| CommandError::new(e.to_string()))?;
+/// Write several figures as panels of one SVG and report where.
+pub fn write_panels(
+    figs: &[Figure],
+    columns: usize,
+    path: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), CommandError> {
+    let svg = crate::output::render_panels(figs, columns)
+        .map_err(|e| CommandError::new(e.to_string()))?;
     write_atomic(Path::new(path), svg.as_bytes()).map_err(|e| CommandError::new(e.to_string()))?;
     out.push(OutLine::Info(format!("wrote {path}")));
     Ok(())
+}
+
+/// Write a table (header + rows of numbers) as CSV and report where.
+pub fn write_table(
+    header: &[String],
+    rows: &[Vec<f64>],
+    path: &str,
+    out: &mut Vec<OutLine>,
+) -> Result<(), CommandError> {
+    let text = crate::output::csv::table_to_csv(header, rows)
+        .map_err(|e| CommandError::new(e.to_string()))?;
+    write_atomic(Path::new(path), text.as_bytes()).map_err(|e| CommandError::new(e.to_string()))?;
+    out.push(OutLine::Info(format!(
+        "wrote {} rows to {path}",
+        rows.len()
+    )));
+    Ok(())
+}
+
+/// Write an SVG and report where.
+pub fn write_figure(fig: &Figure, path: &str, out: &mut Vec<OutLine>) -> Result<(), CommandError> {
+    write_panels(std::slice::from_ref(fig), 1, path, out)
 }
 
 pub fn plot(

@@ -41,8 +41,9 @@ pub struct ActiveRun {
     pub settled: Option<f64>,
 }
 
-/// Front of the SML train ahead of car 1's centre, m (half a vehicle).
-fn front_offset(train: &crate::train::train::Train) -> (f64, f64) {
+/// Along-train offsets of the rearmost and the foremost pole, m (the train occupies
+/// s_ref + x_min … s_ref + x_max).
+fn pole_extent(train: &crate::train::train::Train) -> (f64, f64) {
     let xs = train.poles.iter().map(|p| p.x);
     let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
         (a.min(x), b.max(x))
@@ -154,13 +155,6 @@ fn build_run(model: &Model, settle: bool) -> Result<ActiveRun, CommandError> {
         .as_deref()
     {
         Some("central") => crate::sim::Scheme::Explicit,
-        Some("hht") => {
-            return Err(
-                CommandError::new("method=hht is not available yet in the coupled solver").hint(
-                    "solver method=newmark (implicit) or method=central (explicit, dt ≈ 4e-6 s)",
-                ),
-            )
-        }
         _ => crate::sim::Scheme::Implicit,
     };
     let train = build::train::build(model, t_obj)?;
@@ -189,7 +183,7 @@ fn build_run(model: &Model, settle: bool) -> Result<ActiveRun, CommandError> {
     let curved = model
         .active(Kind::Route)
         .is_some_and(|r| r.sections.iter().any(|s| s.clause != "straight"));
-    let (x_min, x_max) = front_offset(&train);
+    let (x_min, x_max) = pole_extent(&train);
     // A rigid run still passes over the spans of a defined viaduct (start and end).
     let (span_start, span_end, spans) = match viaduct_obj.or(model.active(Kind::Viaduct)) {
         Some(o) => {
@@ -213,13 +207,19 @@ fn build_run(model: &Model, settle: bool) -> Result<ActiveRun, CommandError> {
         None => (span_end - x_min - s_start) / v.max(1e-9) + 0.1,
     };
     let dt = sf("dt", 1e-4);
+    let h0 = t_obj
+        .word("controller")
+        .and_then(|c| model.get(&c))
+        .and_then(|c| c.f64("h0"))
+        .unwrap_or(0.010);
     let opts = SimOptions {
         scheme,
         dt,
         speed: v,
         accel,
         s_start,
-        tolerance: sf("tol", 1e-8) * 0.01,
+        // `tol` is relative to the nominal gap h0 of the train's controller.
+        tolerance: sf("tol", 1e-8) * h0,
         max_iterations: sf("max_iter", 20.0) as usize,
         coupling,
         record_every: sf("record", 1.0) as usize,

@@ -17,11 +17,10 @@ use crate::lang::ast::{Command, Item, Number, Span, Spanned, Value};
 use crate::lang::units::{preferred_unit, Dim};
 use crate::lang::{parse_command, CommandError};
 use crate::model::{spec, KeySpec, Kind, Model, Param};
-use crate::output::{csv, render_panels, write_atomic, Figure, Line, VLine};
+use crate::output::{Figure, Line, VLine};
 use crate::run_control::CancelToken;
 use indexmap::IndexMap;
 use rayon::prelude::*;
-use std::path::Path;
 use std::sync::Arc;
 
 pub static SPECS: &[CommandSpec] = &[CommandSpec {
@@ -616,14 +615,7 @@ fn finish(
             row.extend(r);
             data.push(row);
         }
-        let text =
-            csv::table_to_csv(&heads, &data).map_err(|e| CommandError::new(e.to_string()))?;
-        write_atomic(Path::new(path), text.as_bytes())
-            .map_err(|e| CommandError::new(e.to_string()))?;
-        out.push(OutLine::Info(format!(
-            "wrote {} rows to {path}",
-            data.len()
-        )));
+        super::plotting::write_table(&heads, &data, &path, out)?;
     }
     if let Some(path) = plot_path {
         let figs: Vec<Figure> = t
@@ -650,10 +642,7 @@ fn finish(
                 ..Figure::default()
             })
             .collect();
-        let svg = render_panels(&figs, 1).map_err(|e| CommandError::new(e.to_string()))?;
-        write_atomic(Path::new(path), svg.as_bytes())
-            .map_err(|e| CommandError::new(e.to_string()))?;
-        out.push(OutLine::Info(format!("wrote {path}")));
+        super::plotting::write_panels(&figs, 1, &path, out)?;
     }
     Ok(())
 }

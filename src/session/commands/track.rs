@@ -10,9 +10,8 @@ use crate::lang::ast::{Command, Spanned, Value};
 use crate::lang::units::Dim;
 use crate::lang::CommandError;
 use crate::model::{Kind, Object};
-use crate::output::{csv, render_panels, write_atomic, Figure, Line, VLine};
+use crate::output::{Figure, Line, VLine};
 use crate::track::{IrregularityField, Profile, Route, RouteSample};
-use std::path::Path;
 
 pub static SPECS: &[CommandSpec] = &[
     CommandSpec {
@@ -216,11 +215,7 @@ pub fn geometry(
     if let Some(f) = file.filter(|_| !s.dry_run) {
         let header: Vec<String> = RouteSample::COLUMNS.iter().map(|c| c.to_string()).collect();
         let table: Vec<Vec<f64>> = rows.iter().map(|r| r.values().to_vec()).collect();
-        let text =
-            csv::table_to_csv(&header, &table).map_err(|e| CommandError::new(e.to_string()))?;
-        write_atomic(Path::new(&f), text.as_bytes())
-            .map_err(|e| CommandError::new(e.to_string()))?;
-        out.push(OutLine::Info(format!("wrote {} rows to {f}", rows.len())));
+        super::plotting::write_table(&header, &table, &f, out)?;
     }
     Ok(())
 }
@@ -301,14 +296,7 @@ pub fn sample(
             .iter()
             .map(|r| std::iter::once(r.s).chain(r.values).collect())
             .collect();
-        let text =
-            csv::table_to_csv(&header, &table).map_err(|e| CommandError::new(e.to_string()))?;
-        write_atomic(Path::new(&file), text.as_bytes())
-            .map_err(|e| CommandError::new(e.to_string()))?;
-        out.push(OutLine::Info(format!(
-            "wrote {} rows to {file}",
-            rows.len()
-        )));
+        super::plotting::write_table(&header, &table, &file, out)?;
     }
     Ok(())
 }
@@ -393,9 +381,7 @@ pub fn plot_route(
     if s.dry_run {
         return Ok(());
     }
-    let svg = render_panels(&figs, 2).map_err(|e| CommandError::new(e.to_string()))?;
-    write_atomic(Path::new(&path), svg.as_bytes()).map_err(|e| CommandError::new(e.to_string()))?;
-    out.push(OutLine::Info(format!("wrote {path}")));
+    super::plotting::write_panels(&figs, 2, &path, out)?;
     Ok(())
 }
 
@@ -482,8 +468,6 @@ pub fn plot_irregularity(
     if s.dry_run {
         return Ok(());
     }
-    let svg = render_panels(&figs, 2).map_err(|e| CommandError::new(e.to_string()))?;
-    write_atomic(Path::new(&path), svg.as_bytes()).map_err(|e| CommandError::new(e.to_string()))?;
-    out.push(OutLine::Info(format!("wrote {path}")));
+    super::plotting::write_panels(&figs, 2, &path, out)?;
     Ok(())
 }

@@ -12,14 +12,13 @@ use crate::lang::ast::Command;
 use crate::lang::units::Dim;
 use crate::lang::CommandError;
 use crate::model::{Kind, Object};
-use crate::output::{render_panels, write_atomic, Figure, Line};
+use crate::output::{Figure, Line};
 use crate::train::modes::{analyse, stability, Mode};
 use crate::train::multibody::spec::standard_gravity;
 use crate::train::pole::PoleKind;
 use crate::train::presets::single_pole;
 use crate::train::rigid_run::{RigidRun, RigidRunOptions, Smooth};
 use crate::train::train::Train;
-use std::path::Path;
 
 pub static SPECS: &[CommandSpec] = &[
     CommandSpec {
@@ -378,9 +377,7 @@ pub fn step_response(
     }
     let path = file.unwrap_or_else(|| "plots/step_response.svg".into());
     let figs = step_figures(&name, step, h0, &time, &gap, &current);
-    let svg = render_panels(&figs, 1).map_err(|e| CommandError::new(e.to_string()))?;
-    write_atomic(Path::new(&path), svg.as_bytes()).map_err(|e| CommandError::new(e.to_string()))?;
-    out.push(OutLine::Info(format!("wrote {path}")));
+    super::plotting::write_panels(&figs, 1, &path, out)?;
     Ok(())
 }
 

@@ -8,11 +8,10 @@ use crate::lang::ast::{Command, Span, Spanned, Value};
 use crate::lang::units::Dim;
 use crate::lang::CommandError;
 use crate::model::{Kind, Object};
-use crate::output::{render_panels, write_atomic, Figure, Line};
+use crate::output::{Figure, Line};
 use crate::track::{Route, RouteSpec, Side};
 use crate::viaduct::modal::{ModeTarget, Modes};
 use crate::viaduct::{Viaduct, ViaductError};
-use std::path::Path;
 
 pub static SPECS: &[CommandSpec] = &[CommandSpec {
     name: "modes",
@@ -249,10 +248,7 @@ pub fn modes(
         }
         let path = file.unwrap_or_else(|| format!("plots/mode_{k}.svg"));
         let figs = mode_figures(&o.name, &v, &m, k - 1);
-        let svg = render_panels(&figs, 1).map_err(|e| CommandError::new(e.to_string()))?;
-        write_atomic(Path::new(&path), svg.as_bytes())
-            .map_err(|e| CommandError::new(e.to_string()))?;
-        out.push(OutLine::Info(format!("wrote {path}")));
+        super::plotting::write_panels(&figs, 1, &path, out)?;
     }
     Ok(())
 }
