@@ -698,7 +698,7 @@ const SOLVER_KEYS: &[KeySpec] = &[
         Kind::Irregularity,
         "guideway irregularities (default: the last defined)",
     ),
-    num("dt", T, "s", Def::Num(1e-4), 1e-8, 1.0, "time step"),
+    num("dt", T, "s", Def::Num(1e-4), 1e-8, 1.0, "time step (resolve the pole-passing frequency v/0.258 m with about 10 steps per period: 2e-4 s at 430 km/h, 3e-4 s at 300 km/h)"),
     choice(
         "method",
         &["newmark", "central"],
@@ -709,10 +709,10 @@ const SOLVER_KEYS: &[KeySpec] = &[
         "tol",
         ONE,
         "",
-        Def::Num(1e-8),
+        Def::Num(1e-5),
         0.0,
         1.0,
-        "relative tolerance of the gap iteration",
+        "coupling tolerance, relative to the controller's nominal gap h0: iterate until gaps and rail motion under the poles change by less than tol × h0 (1e-5 × 10 mm = 0.1 µm; peaks change < 0.01 % against 1e-8)",
     ),
     int(
         "max_iter",

@@ -11,10 +11,24 @@ use crate::lang::units::Unit;
 pub const SML_TOML: &str = include_str!("sml_parameters.toml");
 
 /// Names of the built-in presets.
-pub const PRESETS: &[(&str, &str)] = &[(
-    "sml",
-    "Shanghai Maglev Line: 5-car train at 430 km/h over 5 straight spans with irregularities",
-)];
+pub const PRESETS: &[(&str, &str)] = &[
+    (
+        "sml",
+        "Shanghai Maglev Line: 5-car train at 430 km/h over 5 straight spans with irregularities",
+    ),
+    (
+        "sml-circular",
+        "SML case study 2: 5 cars at 300 km/h over 5 spans of the R = 3300 m, 12° circular curve",
+    ),
+    (
+        "sml-transition",
+        "SML case study 3: 5 cars at 300 km/h over 17 spans: straight, 15-span sinusoidal transition to R = 3300 m and 12°, circle",
+    ),
+    (
+        "sml-curve",
+        "SML case study 4: the whole curve (transitions and circle) between two straights, 300 km/h",
+    ),
+];
 
 /// Why a preset could not be loaded.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -198,6 +212,12 @@ fn load_sml(model: &mut Model) -> Result<(), PresetError> {
         "",
     );
     b.set(
+        &mut solver,
+        "dt",
+        ParamValue::Number(2e-4),
+        "10.8 steps per pole-passing period (463 Hz at 430 km/h)",
+    );
+    b.set(
         &mut viaduct,
         "start",
         ParamValue::Number(SML_APPROACH),
@@ -266,6 +286,14 @@ fn load_sml_curve(model: &mut Model, preset: &'static str) -> Result<(), PresetE
     solver
         .params
         .insert("route".into(), tag(ParamValue::Word(route_name.into())));
+    solver.params.insert(
+        "dt".into(),
+        Param::preset(
+            ParamValue::Number(3e-4),
+            preset,
+            "10.4 steps per pole-passing period (323 Hz at 300 km/h)",
+        ),
+    );
     Ok(())
 }
 

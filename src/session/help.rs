@@ -22,9 +22,17 @@ Defining an object again under the same name replaces it; 'set' changes keys.";
 const CHANNELS: &str = "\
 Channels are named time series with units, made by runs and by 'signal'.
 'list channels' shows the ones that exist now. A run records the channels named
-by 'probe' (any of: car[i], bogie[i,j], magnet[i].lev.left, pole[...], girder[n].mid,
-rail.outer[n].at(12 m), pier[n].top with quantities ux uy uz rx ry rz, their
-rates, ay az roll_rate, gap force current voltage, hd rhd).
+by 'probe' (indices from 1; magnets from 0 at the nose):
+  car[i].Q  bogie[i,j].Q  magnet[m].lev.left.Q (guid, right)  with Q one of
+    ux uy uz roll pitch yaw, vx vy vz roll_rate pitch_rate yaw_rate,
+    ax ay az roll_acc pitch_acc yaw_acc (relative to the track frame on curves),
+    ay_abs az_abs roll_abs roll_rate_abs (what the body feels), hd rhd hd_dyn
+    rhd_dyn cant (the track under it); magnets also gap force current
+  pole[p].gap|force|current|voltage          every pole of the train
+  girder[n].mid.Q  pier[n].top.Q  rail.left.at(S).Q   viaduct motion (ux .. az)
+  bracket.left.at(S).fx|fy|fz      force of the rail unit on the girder at the
+                                   bracket nearest arc S (N, track frame, fz < 0 down)
+  deck[n].mid.Q  deck[n].bracket.Q  deck[n].at(X).Q   shell girders (girder=shell)
 Statistics: print max abs CH; print CH at 1 s; print mean CH from 1 s to 2 s.";
 
 fn key_type(k: &KeySpec) -> String {

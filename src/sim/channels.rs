@@ -9,6 +9,9 @@
 //! - `pole[p].gap|force|current|voltage` — pole p of the whole train;
 //! - `girder[n].mid.Q` — midspan of girder n (track frame); `pier[n].top.Q`;
 //!   `rail.left.at(S).Q`, `rail.right.at(S).Q` — the rail at arc length S;
+//! - `bracket.left.at(S).fx|fy|fz` (also `right`) — the force (N) the rail unit puts on
+//!   the girder at the bracket nearest arc S, track frame (fz < 0: pressing down), the
+//!   motion about the self-weight state (see [`crate::viaduct::bracket`]);
 //! - shell girders only (`girder=shell`): `deck[n].mid.Q` — top slab of span n at
 //!   midspan on the centreline (between the rails); `deck[n].bracket.Q` — the top-slab
 //!   node under the left rail at the bracket nearest midspan; `deck[n].at(X).Q` — top
@@ -32,6 +35,7 @@
 
 use crate::track::Side;
 use crate::train::train::Train;
+use crate::viaduct::bracket::BracketProbe;
 use crate::viaduct::probe::{Probe, ProbeRows};
 use crate::viaduct::Viaduct;
 
@@ -97,6 +101,11 @@ pub enum ChannelSource {
         rows: ProbeRows,
         component: usize,
         q: Kinematic,
+    },
+    /// Force a rail unit puts on the girder at one bracket: component 0..3 = x, y, z.
+    Bracket {
+        probe: Box<BracketProbe>,
+        component: usize,
     },
     /// Poles `first..last`: mean (gap, current, voltage) or sum (force).
     Poles {
@@ -262,13 +271,26 @@ pub fn resolve(
             let probe = deck_probe(name, viaduct, n, point, segs[1].arg)?;
             viaduct_channel(name, viaduct, probe, q)
         }
+        ["bracket", side @ ("left" | "right"), "at", q] => {
+            let s = segs[2].arg.ok_or_else(|| format!("'{name}': give the arc length, e.g. bracket.left.at(167 m).fz"))?;
+            let side = if *side == "left" { Side::Left } else { Side::Right };
+            let component = match *q {
+                "fx" => 0,
+                "fy" => 1,
+                "fz" => 2,
+                _ => return Err(format!("'{name}': bracket quantities are fx, fy, fz (N, force on the girder, track frame)")),
+            };
+            let v = viaduct.ok_or_else(|| format!("'{name}': this run has no flexible viaduct (rigid guideway)"))?;
+            let probe = v.bracket_probe(side, s).map_err(|e| format!("'{name}': {e}"))?;
+            Ok(ChannelDef { name: name.into(), unit: "N", source: ChannelSource::Bracket { probe: Box::new(probe), component } })
+        }
         ["rail", side @ ("left" | "right"), "at", q] => {
             let s = segs[2].arg.ok_or_else(|| format!("'{name}': give the arc length, e.g. rail.left.at(120 m).uz"))?;
             let side = if *side == "left" { Side::Left } else { Side::Right };
             viaduct_channel(name, viaduct, Probe::Rail { side, s }, q)
         }
         _ => Err(format!(
-            "'{name}' is not a channel of this model (last part '{last}'); channels: car[i].Q, bogie[i,j].Q, magnet[m].lev.left.Q, pole[p].gap, girder[n].mid.Q, pier[n].top.Q, rail.left.at(S).Q, deck[n].mid.Q (help channels)"
+            "'{name}' is not a channel of this model (last part '{last}'); channels: car[i].Q, bogie[i,j].Q, magnet[m].lev.left.Q, pole[p].gap, girder[n].mid.Q, pier[n].top.Q, rail.left.at(S).Q, bracket.left.at(S).fz, deck[n].mid.Q (help channels)"
         )),
     }
 }

@@ -16,7 +16,10 @@ use crate::viaduct::{RailLoad, RailState};
 /// What one step did.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepInfo {
+    /// Train (gap) iterations of the step.
     pub iterations: usize,
+    /// Viaduct solves of the step (0 on a rigid guideway).
+    pub solves: usize,
     pub residual: f64,
 }
 
@@ -26,6 +29,8 @@ pub struct RunStats {
     pub steps: usize,
     pub max_iterations: usize,
     pub mean_iterations: f64,
+    /// Mean viaduct solves per step.
+    pub mean_solves: f64,
     pub max_residual: f64,
 }
 
@@ -296,13 +301,19 @@ impl Simulation {
 
     /// Rail inputs of the gaps: rail motion (trial state) + irregularity, and rates.
     fn rail_inputs(&mut self, read_viaduct: bool) {
-        let dt = self.opts.dt;
         let flexible = self.opts.coupling == Coupling::Flexible;
         if let (true, Some(v)) = (flexible || !read_viaduct, self.viaduct.as_ref()) {
             v.rail_states(&self.points, &mut self.states);
         } else {
             self.states.clear();
         }
+        self.pole_inputs();
+    }
+
+    /// Rail inputs of the gaps from the rail states read into `states` (none: rigid).
+    fn pole_inputs(&mut self) {
+        let dt = self.opts.dt;
+        let flexible = self.opts.coupling == Coupling::Flexible;
         for (p, pole) in self.train.poles.iter().enumerate() {
             let (d, vel) = match self.states.get(p).filter(|_| flexible) {
                 Some(st) => (
@@ -336,6 +347,7 @@ impl Simulation {
         s.steps += 1;
         s.max_iterations = s.max_iterations.max(info.iterations);
         s.mean_iterations += (info.iterations as f64 - s.mean_iterations) / s.steps as f64;
+        s.mean_solves += (info.solves as f64 - s.mean_solves) / s.steps as f64;
         s.max_residual = s.max_residual.max(info.residual);
         if self.steps.is_multiple_of(self.opts.record_every) {
             self.record();
@@ -355,6 +367,7 @@ impl Simulation {
         v.commit();
         Ok(StepInfo {
             iterations: 1,
+            solves: 1,
             residual: 0.0,
         })
     }
@@ -421,6 +434,7 @@ impl Simulation {
         self.train.commit_step();
         Ok(StepInfo {
             iterations: inner_total.max(outer),
+            solves: if flexible { outer } else { 0 },
             residual,
         })
     }
@@ -511,6 +525,10 @@ impl Simulation {
                         Kinematic::Acc => p.acc[*component],
                     }
                 }
+                None => 0.0,
+            },
+            ChannelSource::Bracket { probe, component } => match self.viaduct.as_ref() {
+                Some(v) => probe.force(|rows| v.probe(rows), &self.loads)[*component],
                 None => 0.0,
             },
             ChannelSource::Poles { range, what } => {

@@ -36,6 +36,9 @@ pub enum ViaductError {
         index: usize,
         count: usize,
     },
+    /// No bracket where one was asked for.
+    #[error("no rail bracket at s = {s:.3} m: {why}")]
+    NoBracket { s: f64, why: &'static str },
     /// A time-stepping parameter is out of range.
     #[error("invalid time-stepping parameter: {0}")]
     InvalidStep(String),

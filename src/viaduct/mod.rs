@@ -57,6 +57,7 @@
 //! longitudinal springs at the fixed end; modal damping = Rayleigh + diagonal of the
 //! bearing dashpots.
 
+pub mod bracket;
 pub mod builder;
 pub mod central_difference;
 pub mod damping;
@@ -67,6 +68,7 @@ pub mod kernels;
 pub mod modal;
 pub mod modal_stepper;
 pub mod newmark_direct;
+pub mod pole_weights;
 pub mod probe;
 pub mod rail_map;
 pub mod section;

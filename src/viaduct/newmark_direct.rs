@@ -5,68 +5,14 @@
 //! state, so it is formed once per step, at commit.
 
 use super::error::ViaductError;
+use super::pole_weights::PoleWeights;
 use super::probe::{ProbeRows, ProbeState};
 use super::rail_map::{RailLoad, RailState};
 use super::sparse::{Factor, SymCsc};
 use super::stepper::{Newmark, StepOptions, Stepper};
-use super::structure::{side_index, Viaduct};
+use super::structure::Viaduct;
 use crate::track::Side;
 use std::sync::Arc;
-
-/// Shape coefficients of one located pole: side, carrier, (cy, cz) on the row DOFs and
-/// the static rail displacement there. Pole positions are fixed within a step while the
-/// trial is repeated about three times, so they are computed once per step.
-#[derive(Debug, Clone)]
-struct PoleShape {
-    side: usize,
-    carrier: usize,
-    cy: [f64; 10],
-    cz: [f64; 10],
-    static_disp: [f64; 2],
-}
-
-/// Per-step cache of [`PoleShape`]s, keyed on the pole positions it was built for.
-#[derive(Debug, Clone, Default)]
-struct PoleCache {
-    key: Vec<(Side, f64)>,
-    shapes: Vec<Option<PoleShape>>,
-}
-
-impl PoleCache {
-    fn matches<'a>(&self, mut points: impl ExactSizeIterator<Item = (Side, f64)> + 'a) -> bool {
-        points.len() == self.key.len()
-            && self.key.iter().all(|&(side, s)| {
-                points
-                    .next()
-                    .is_some_and(|(ps, pss)| ps == side && pss.to_bits() == s.to_bits())
-            })
-    }
-
-    fn rebuild(
-        &mut self,
-        via: &Viaduct,
-        static_u: Option<&[f64]>,
-        points: impl Iterator<Item = (Side, f64)>,
-    ) {
-        self.key.clear();
-        self.shapes.clear();
-        for (side, s) in points {
-            self.key.push((side, s));
-            self.shapes.push(via.locate(side, s).map(|p| {
-                let si = side_index(side);
-                let (cy, cz) = via.rails[si].carriers[p.carrier].coefficients(p.xi);
-                let static_disp = static_u.map_or([0.0; 2], |su| via.rail_value(side, p, su));
-                PoleShape {
-                    side: si,
-                    carrier: p.carrier,
-                    cy,
-                    cz,
-                    static_disp,
-                }
-            }));
-        }
-    }
-}
 
 /// Displacement, velocity, acceleration (reduced DOFs).
 #[derive(Debug, Clone)]
@@ -97,9 +43,11 @@ pub struct DirectNewmark {
     history: Vec<f64>,
     static_u: Option<Vec<f64>>,
     time: f64,
+    /// M and C on one pattern, for the fused history product.
+    mc: (SymCsc, SymCsc),
     /// Work vectors of [`Self::form_history`] (no allocation per step).
-    work: [Vec<f64>; 3],
-    poles: PoleCache,
+    work: [Vec<f64>; 2],
+    poles: PoleWeights,
 }
 
 impl DirectNewmark {
@@ -114,6 +62,7 @@ impl DirectNewmark {
         } else {
             None
         };
+        let mc = SymCsc::on_union(&viaduct.m, &viaduct.c);
         let mut s = Self {
             viaduct,
             nm,
@@ -123,8 +72,9 @@ impl DirectNewmark {
             history: vec![0.0; n],
             static_u,
             time: 0.0,
-            work: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
-            poles: PoleCache::default(),
+            mc,
+            work: [vec![0.0; n], vec![0.0; n]],
+            poles: PoleWeights::default(),
         };
         s.form_history();
         Ok(s)
@@ -140,18 +90,12 @@ impl DirectNewmark {
         let n = self.viaduct.n_dofs();
         let c = &self.committed;
         let nm = self.nm;
-        let [xm, xc, tmp] = &mut self.work;
+        let [xm, xc] = &mut self.work;
         xm.clear();
         xm.extend((0..n).map(|i| nm.a0 * c.u[i] + nm.a2 * c.v[i] + c.a[i]));
         xc.clear();
         xc.extend((0..n).map(|i| nm.a1 * c.u[i] + c.v[i]));
-        tmp.clear();
-        tmp.resize(n, 0.0);
-        self.viaduct.m.mul_vec(xm, &mut self.history);
-        self.viaduct.c.mul_vec(xc, tmp);
-        for (h, t) in self.history.iter_mut().zip(tmp.iter()) {
-            *h += t;
-        }
+        SymCsc::mul_pair(&self.mc.0, &self.mc.1, xm, xc, &mut self.history);
     }
 
     fn with_static(&self, rows: &ProbeRows, x: &[f64]) -> [f64; 6] {
@@ -183,11 +127,8 @@ impl Stepper for DirectNewmark {
             self.poles
                 .rebuild(&self.viaduct, su, loads.iter().map(|l| (l.side, l.s)));
         }
-        for (l, shape) in loads.iter().zip(&self.poles.shapes) {
-            if let Some(p) = shape {
-                let c = &self.viaduct.rails[p.side].carriers[p.carrier];
-                Viaduct::add_load_with(c, &p.cy, &p.cz, l.fy, l.fz, &mut rhs);
-            }
+        for (p, l) in loads.iter().enumerate() {
+            self.poles.add_load(p, l.fy, l.fz, &mut rhs);
         }
         self.factor.solve_in_place(&mut rhs);
         let c = &self.committed;
@@ -239,18 +180,17 @@ impl Stepper for DirectNewmark {
             out.extend(points.iter().map(|&(side, s)| self.rail_state(side, s)));
             return;
         }
-        out.extend(self.poles.shapes.iter().map(|shape| match shape {
-            None => RailState::default(),
-            Some(p) => {
-                let c = &self.viaduct.rails[p.side].carriers[p.carrier];
-                let [mut disp, vel] =
-                    Viaduct::rail_values_with(c, &p.cy, &p.cz, [&self.trial.u, &self.trial.v]);
-                if self.static_u.is_some() {
-                    disp[0] += p.static_disp[0];
-                    disp[1] += p.static_disp[1];
-                }
-                RailState { disp, vel }
+        out.extend((0..self.poles.len()).map(|p| {
+            if !self.poles.located(p) {
+                return RailState::default();
             }
+            let [mut disp, vel] = self.poles.values(p, &self.trial.u, &self.trial.v);
+            if self.static_u.is_some() {
+                let d0 = self.poles.static_disp(p);
+                disp[0] += d0[0];
+                disp[1] += d0[1];
+            }
+            RailState { disp, vel }
         }));
     }
 

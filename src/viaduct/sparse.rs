@@ -95,6 +95,48 @@ impl SymCsc {
     }
 
     /// x·(A x) without allocating twice.
+    /// y = A x + B z for two symmetric matrices on one pattern (see
+    /// [`SymCsc::on_union`]): one pass over the indices instead of two.
+    pub fn mul_pair(a: &SymCsc, b: &SymCsc, x: &[f64], z: &[f64], y: &mut [f64]) {
+        debug_assert!(a.col_ptr == b.col_ptr && a.rows == b.rows);
+        // Symmetric: row r is column r, so each output is an independent gather and the
+        // rows split over two threads (large systems only: a join costs a few µs).
+        let n = a.n.min(y.len());
+        if a.rows.len() < 200_000 {
+            Self::gather_pair(a, b, x, z, 0, &mut y[..n]);
+            return;
+        }
+        let half = a.col_ptr[n] / 2;
+        let mid = a.col_ptr.partition_point(|&p| p < half).min(n);
+        let (lo, hi) = y[..n].split_at_mut(mid);
+        rayon::join(
+            || Self::gather_pair(a, b, x, z, 0, lo),
+            || Self::gather_pair(a, b, x, z, mid, hi),
+        );
+    }
+
+    /// Rows `first..first + y.len()` of A x + B z (symmetric A, B on one pattern).
+    fn gather_pair(a: &SymCsc, b: &SymCsc, x: &[f64], z: &[f64], first: usize, y: &mut [f64]) {
+        for (j, out) in y.iter_mut().enumerate() {
+            let r = first + j;
+            let mut s = 0.0;
+            for k in a.col_ptr[r]..a.col_ptr[r + 1] {
+                let i = a.rows[k];
+                s += a.vals[k] * x[i] + b.vals[k] * z[i];
+            }
+            *out = s;
+        }
+    }
+
+    /// `a` and `b` rewritten on the union of their patterns (explicit zeros where one
+    /// has no entry), for [`SymCsc::mul_pair`].
+    pub fn on_union(a: &SymCsc, b: &SymCsc) -> (SymCsc, SymCsc) {
+        (
+            SymCsc::combine(&[(a, 1.0), (b, 0.0)]),
+            SymCsc::combine(&[(a, 0.0), (b, 1.0)]),
+        )
+    }
+
     pub fn quad(&self, x: &[f64], y: &[f64]) -> f64 {
         let mut s = 0.0;
         for (c, &yc) in y.iter().enumerate().take(self.n) {

@@ -219,7 +219,7 @@ fn build_run(model: &Model, settle: bool) -> Result<ActiveRun, CommandError> {
         accel,
         s_start,
         // `tol` is relative to the nominal gap h0 of the train's controller.
-        tolerance: sf("tol", 1e-8) * h0,
+        tolerance: sf("tol", 1e-5) * h0,
         max_iterations: sf("max_iter", 20.0) as usize,
         coupling,
         record_every: sf("record", 1.0) as usize,
@@ -314,12 +314,13 @@ fn advance(s: &mut Session, t_end: f64, out: &mut Vec<OutLine>) -> Result<(), Fa
     let t = run.sim.time();
     s.state.channels.insert(group);
     out.push(OutLine::Info(format!(
-        "t = {} s ({} simulated in {} s wall); coupling iterations per step: mean {}, max {}, residual ≤ {} m",
+        "t = {} s ({} simulated in {} s wall); coupling iterations per step: mean {}, max {}, viaduct solves per step {}, residual ≤ {} m",
         format::num(t),
         format::num(t - t0),
         format::num(wall),
         format::num(stats.mean_iterations),
         stats.max_iterations,
+        format::num(stats.mean_solves),
         format::num(stats.max_residual)
     )));
     match result {

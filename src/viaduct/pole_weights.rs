@@ -1,0 +1,135 @@
+//! Per-step cache of the pole → reduced-DOF weights of the rails.
+//!
+//! A pole at (side, s) loads, and reads, the rail through its carrier's shape functions
+//! on the carrier's row DOFs, each row mapping to reduced DOFs (rigid ties make a row a
+//! combination). Folding both maps gives, per pole, a short list (dof, w_y, w_z): the
+//! consistent load is f[dof] += w_y F_y + w_z F_z and the rail displacement is
+//! (Σ w_y x[dof], Σ w_z x[dof]). Pole positions are fixed within a step while the
+//! coupling repeats the trial two or three times, so the lists are built once per step.
+
+use super::rail_map::ROW_DOFS;
+use super::structure::{side_index, Viaduct};
+use crate::track::Side;
+
+/// One weight: reduced DOF and its (y, z) coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Weight {
+    pub dof: usize,
+    pub wy: f64,
+    pub wz: f64,
+}
+
+/// Weights of every located pole, keyed on the positions they were built for.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct PoleWeights {
+    key: Vec<(Side, f64)>,
+    /// Per pole: range into `weights` (empty off the modelled spans).
+    ranges: Vec<(u32, u32)>,
+    weights: Vec<Weight>,
+    /// Static (self-weight) rail displacement at each pole, when one is given.
+    static_disp: Vec<[f64; 2]>,
+}
+
+impl PoleWeights {
+    /// Whether the cache was built for exactly these positions (bitwise).
+    pub fn matches(&self, mut points: impl ExactSizeIterator<Item = (Side, f64)>) -> bool {
+        points.len() == self.key.len()
+            && self.key.iter().all(|&(side, s)| {
+                points
+                    .next()
+                    .is_some_and(|(ps, pss)| ps == side && pss.to_bits() == s.to_bits())
+            })
+    }
+
+    /// Rebuild for new pole positions; `static_u` is the self-weight displacement.
+    pub fn rebuild(
+        &mut self,
+        via: &Viaduct,
+        static_u: Option<&[f64]>,
+        points: impl Iterator<Item = (Side, f64)>,
+    ) {
+        self.key.clear();
+        self.ranges.clear();
+        self.weights.clear();
+        self.static_disp.clear();
+        for (side, s) in points {
+            self.key.push((side, s));
+            let start = self.weights.len();
+            let mut sd = [0.0; 2];
+            if let Some(p) = via.locate(side, s) {
+                let c = &via.rails[side_index(side)].carriers[p.carrier];
+                let (cy, cz) = c.coefficients(p.xi);
+                for k in 0..ROW_DOFS.len() {
+                    if cy[k] == 0.0 && cz[k] == 0.0 {
+                        continue;
+                    }
+                    for &(dof, w) in c.row(k) {
+                        self.add(start, dof, w * cy[k], w * cz[k]);
+                    }
+                }
+                if let Some(su) = static_u {
+                    sd = via.rail_value(side, p, su);
+                }
+            }
+            self.ranges.push((start as u32, self.weights.len() as u32));
+            self.static_disp.push(sd);
+        }
+    }
+
+    /// Accumulate into the pole's list (rows of one carrier share DOFs).
+    fn add(&mut self, start: usize, dof: usize, wy: f64, wz: f64) {
+        match self.weights[start..].iter_mut().find(|w| w.dof == dof) {
+            Some(w) => {
+                w.wy += wy;
+                w.wz += wz;
+            }
+            None => self.weights.push(Weight { dof, wy, wz }),
+        }
+    }
+
+    /// The weights of pole `p` (empty off the spans).
+    #[inline]
+    pub fn of(&self, p: usize) -> &[Weight] {
+        let (a, b) = self.ranges[p];
+        &self.weights[a as usize..b as usize]
+    }
+
+    /// Whether pole `p` is on the modelled spans.
+    #[inline]
+    pub fn located(&self, p: usize) -> bool {
+        let (a, b) = self.ranges[p];
+        b > a
+    }
+
+    /// Self-weight rail displacement at pole `p` ([0, 0] without self-weight).
+    #[inline]
+    pub fn static_disp(&self, p: usize) -> [f64; 2] {
+        self.static_disp[p]
+    }
+
+    pub fn len(&self) -> usize {
+        self.ranges.len()
+    }
+
+    /// Add the consistent loads (fy, fz) of pole `p` into `f`.
+    #[inline]
+    pub fn add_load(&self, p: usize, fy: f64, fz: f64, f: &mut [f64]) {
+        for w in self.of(p) {
+            f[w.dof] += w.wy * fy + w.wz * fz;
+        }
+    }
+
+    /// Rail (y, z) of pole `p` for two vectors (displacement and velocity) in one pass.
+    #[inline]
+    pub fn values(&self, p: usize, u: &[f64], v: &[f64]) -> [[f64; 2]; 2] {
+        let mut out = [[0.0; 2]; 2];
+        for w in self.of(p) {
+            let (a, b) = (u[w.dof], v[w.dof]);
+            out[0][0] += w.wy * a;
+            out[0][1] += w.wz * a;
+            out[1][0] += w.wy * b;
+            out[1][1] += w.wz * b;
+        }
+        out
+    }
+}
