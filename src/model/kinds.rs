@@ -497,6 +497,7 @@ const VIADUCT_KEYS: &[KeySpec] = &[
     choice("bearings", &["elastic", "rigid"], Def::Word("elastic"), "elastic bearings (4 spring-dampers each) or rigid supports"),
     num("piers", L, "m", Def::Num(10.0), 0.0, 100.0, "pier height (0 m: no piers)"),
     choice("model", &["full", "simply-supported"], Def::Word("full"), "full viaduct, or the girder alone as a simply supported beam"),
+    choice("continuity", &["simple", "continuous"], Def::Word("simple"), "separate simply supported girders per span (SML), or one girder continuous over the interior supports"),
     num("zeta", ONE, "%", Def::Num(0.02), 0.0, 1.0, "Rayleigh damping ratio"),
     num("f1", F, "Hz", Def::Num(6.0), 0.0, INF, "first Rayleigh frequency"),
     num("f2", F, "Hz", Def::Num(500.0), 0.0, INF, "second Rayleigh frequency"),
