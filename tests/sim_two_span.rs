@@ -18,7 +18,10 @@
 //! - a sprung mass and a train of three sprung masses, fully coupled, vs an RK4
 //!   integration of the closed-form modes + vehicle masses at a step 10× smaller: max
 //!   midspan error over the history < 0.5 % of each span's peak, peak body acceleration
-//!   within 1 %.
+//!   within 1 % (so the peak midspan deflection of each span is within 0.5 % too);
+//! - the language's VIADUCT `continuity=continuous`: the second vertical mode is the
+//!   pinned–clamped one (f2/f1 within 5 % under the Euler–Bernoulli 1.562, the SML
+//!   girder's shear flexibility lowering it), `continuity=simple` two equal spans.
 //! (Measured: 0.01–0.02 % on the midspans, 0.1 % on the body; the same runs on two
 //! simply supported spans miss by ~58 %, so the checks see the continuity.)
 
