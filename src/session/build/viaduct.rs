@@ -8,7 +8,7 @@ use crate::viaduct::modal_stepper::{ModalOptions, ModalStepper};
 use crate::viaduct::newmark_direct::DirectNewmark;
 use crate::viaduct::shell::BoxSection;
 use crate::viaduct::spec::{
-    BearingSpec, Continuity, ElasticBearings, GirderSpec, PierSpec, RailSpec, RailUnits,
+    BearingSpec, ElasticBearings, GirderSpec, PierSpec, RailSpec, RailUnits,
 };
 use crate::viaduct::stepper::{StepOptions, Stepper};
 use crate::viaduct::{BeamSection, DampingSpec, Viaduct, ViaductSpec};
@@ -119,7 +119,7 @@ pub fn spec(o: &Object) -> Result<ViaductSpec, CommandError> {
         s
     };
     if o.word("continuity").as_deref() == Some("continuous") {
-        s.continuity = Continuity::Continuous;
+        s.continuity = crate::viaduct::spec::Continuity::Continuous;
     }
     s.start = o.f64("start").unwrap_or(0.0);
     s.girder_elements = (elements as f64 * units) as usize;
