@@ -118,6 +118,9 @@ pub fn spec(o: &Object) -> Result<ViaductSpec, CommandError> {
         };
         s
     };
+    if o.word("continuity").as_deref() == Some("continuous") {
+        s.continuity = crate::viaduct::spec::Continuity::Continuous;
+    }
     s.start = o.f64("start").unwrap_or(0.0);
     s.girder_elements = (elements as f64 * units) as usize;
     s.damping = match o.word("damping").as_deref() {
