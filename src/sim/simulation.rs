@@ -291,8 +291,9 @@ impl Simulation {
         match &self.irregularity {
             Some(f) => {
                 for (p, pole) in self.train.poles.iter().enumerate() {
-                    let (vert, lat) = f.rail(self.points[p].0, self.points[p].1);
-                    self.irr[p] = pole.project(lat, vert);
+                    let (side, s) = self.points[p];
+                    let [_, dy, dz] = pole.direction;
+                    self.irr[p] = f.rail_along(side, s, dy, dz);
                 }
             }
             None => self.irr.iter_mut().for_each(|x| *x = 0.0),

@@ -301,6 +301,33 @@ impl IrregularityField {
         }
     }
 
+    /// Value of one profile at `s` without its slope (the solver's per-pole query).
+    #[inline]
+    pub fn value_only(&self, p: Profile, s: f64) -> f64 {
+        if !(s >= self.start && s <= self.end) {
+            return 0.0;
+        }
+        let mut v = self.smooth[p.index()].as_ref().map_or(0.0, |g| g.value(s));
+        if let Some(st) = &self.stator[p.index()] {
+            v += st.at(s);
+        }
+        v
+    }
+
+    /// Irregularity of one rail at `s` along the direction (dy, dz) (m): the profiles
+    /// with a zero weight are not evaluated (a levitation pole sees only the vertical).
+    #[inline]
+    pub fn rail_along(&self, side: Side, s: f64, dy: f64, dz: f64) -> f64 {
+        let mut v = 0.0;
+        if dz != 0.0 {
+            v += dz * self.value_only(Profile::of(side, true), s);
+        }
+        if dy != 0.0 {
+            v += dy * self.value_only(Profile::of(side, false), s);
+        }
+        v
+    }
+
     /// Vertical and lateral irregularity of one rail at `s`, m.
     pub fn rail(&self, side: Side, s: f64) -> (f64, f64) {
         (

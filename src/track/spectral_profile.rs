@@ -145,10 +145,20 @@ impl GridProfile {
         (value, dv * self.inv_dx)
     }
 
-    /// Value at `x`.
+    /// Value at `x` (the Hermite value alone: the per-pole query needs no slope).
     #[inline]
     pub fn value(&self, x: f64) -> f64 {
-        self.value_and_slope(x).0
+        let u = x * self.inv_dx - self.j0 as f64;
+        let last = self.nodes.len() - 2;
+        let i = (u.floor().max(0.0) as usize).min(last);
+        let t = (u - i as f64).clamp(0.0, 1.0);
+        let ([y0, m0], [y1, m1]) = (self.nodes[i], self.nodes[i + 1]);
+        let t2 = t * t;
+        let t3 = t2 * t;
+        (2.0 * t3 - 3.0 * t2 + 1.0) * y0
+            + (t3 - 2.0 * t2 + t) * m0
+            + (-2.0 * t3 + 3.0 * t2) * y1
+            + (t3 - t2) * m1
     }
 }
 

@@ -67,6 +67,11 @@ pub struct ForceBank {
     inv_2k: Vec<f64>,
     inv_4k: Vec<f64>,
     contacts: Vec<usize>,
+    /// Every pole is a magnet on a voltage-law channel: the coil update runs as one
+    /// loop over all poles.
+    all_voltage: bool,
+    /// Per-pole controller output of the current update (scratch).
+    drive: Vec<f64>,
 }
 
 impl ForceBank {
@@ -96,7 +101,7 @@ impl ForceBank {
         let res = size.iter().map(|s| s * em.r0).collect();
         let inv_2k = size.iter().map(|s| 1.0 / (2.0 * s * em.k0)).collect();
         let inv_4k = size.iter().map(|s| 1.0 / (4.0 * s * em.k0)).collect();
-        let contacts = (0..n)
+        let contacts: Vec<usize> = (0..n)
             .filter(|&p| matches!(law[p], ElementLaw::Contact { .. }))
             .collect();
         ForceBank {
@@ -104,6 +109,11 @@ impl ForceBank {
             res,
             inv_2k,
             inv_4k,
+            all_voltage: contacts.is_empty()
+                && channels
+                    .iter()
+                    .all(|c| matches!(c.law, ControlLaw::Voltage { .. })),
+            drive: vec![0.0; n],
             contacts,
             chan_error: vec![0.0; nc],
             chan_error_t: vec![0.0; nc],
@@ -180,46 +190,102 @@ impl ForceBank {
         let half = 0.5 * dt;
         for ci in 0..self.channels.len() {
             let ch = self.channels[ci];
-            // The current feedback (LQR) uses the latest trial current: the coupled
-            // iteration converges it to the implicit value.
-            let (m, sl) = self.channel_inputs(&ch, gap, rate, &self.current_t);
-            self.chan_error_t[ci] = m[0];
-            let z1 = self.integral[ci] + half * (self.chan_error[ci] + m[0]);
-            self.integral_t[ci] = z1;
-            let out = Self::law_output(&ch.law, m[0], m[1], m[2], z1);
-            // Rigid-magnet channels: the fitted error at each pole (integral on the mean).
-            let slope = Self::law_output(&ch.law, sl[0], sl[1], sl[2], 0.0);
-            match ch.law {
-                ControlLaw::Voltage { .. } => {
-                    for p in ch.start..ch.end {
-                        let h = gap[p];
-                        let r = self.res[p];
-                        let v1 = self.v0[p] + self.size[p] * (out + self.xi[p] * slope);
-                        let rhs =
-                            self.flux[p] + half * (self.voltage[p] - r * self.current[p] + v1);
-                        let lam = rhs / (1.0 + half * r * h * self.inv_2k[p]);
-                        self.flux_t[p] = lam;
-                        self.current_t[p] = lam * h * self.inv_2k[p];
-                        self.voltage_t[p] = v1;
-                        self.force_t[p] = lam * lam * self.inv_4k[p];
-                    }
-                }
-                ControlLaw::Current { .. } => {
-                    for p in ch.start..ch.end {
-                        let h = gap[p];
-                        let i1 = self.i0[p] + out + self.xi[p] * slope;
-                        let lam = i1 / (h * self.inv_2k[p]);
-                        self.voltage_t[p] = self.res[p] * i1 + (lam - self.flux[p]) / dt;
-                        self.flux_t[p] = lam;
-                        self.current_t[p] = i1;
-                        self.force_t[p] = lam * lam * self.inv_4k[p];
-                    }
-                }
+            let (out, slope) = self.channel_output(ci, &ch, half, gap, rate);
+            for p in ch.start..ch.end {
+                self.drive[p] = out + self.xi[p] * slope;
             }
+            if !self.all_voltage {
+                self.coils(&ch.law, ch.start..ch.end, half, dt, gap);
+            }
+        }
+        if self.all_voltage {
+            // One straight loop over every pole.
+            let law = ControlLaw::Voltage {
+                kp: 0.0,
+                ki: 0.0,
+                kd: 0.0,
+                kf: 0.0,
+            };
+            self.coils(&law, 0..self.law.len(), half, dt, gap);
         }
         for &p in &self.contacts {
             if let ElementLaw::Contact { stiffness, damping } = self.law[p] {
                 self.force_t[p] = self.f0[p] + stiffness * gap[p] + damping * rate[p];
+            }
+        }
+    }
+
+    /// Controller output of channel `ci` for the trial gaps: (output at the centroid,
+    /// slope along the magnet), with the channel's integral advanced.
+    fn channel_output(
+        &mut self,
+        ci: usize,
+        ch: &Channel,
+        half: f64,
+        gap: &[f64],
+        rate: &[f64],
+    ) -> (f64, f64) {
+        // The current feedback (LQR) uses the latest trial current: the coupled
+        // iteration converges it to the implicit value. Per-pole channels (the common
+        // case) skip the means and the slope fit.
+        let (m, sl) = if ch.end == ch.start + 1 {
+            let p = ch.start;
+            let m = [
+                gap[p] - self.h_ref[p],
+                rate[p],
+                self.current_t[p] - self.i0[p],
+            ];
+            (m, [0.0; 3])
+        } else {
+            self.channel_inputs(ch, gap, rate, &self.current_t)
+        };
+        self.chan_error_t[ci] = m[0];
+        let z1 = self.integral[ci] + half * (self.chan_error[ci] + m[0]);
+        self.integral_t[ci] = z1;
+        let out = Self::law_output(&ch.law, m[0], m[1], m[2], z1);
+        // Rigid-magnet channels: the fitted error at each pole (integral on the mean).
+        let slope = if ch.sxx > 0.0 {
+            Self::law_output(&ch.law, sl[0], sl[1], sl[2], 0.0)
+        } else {
+            0.0
+        };
+        (out, slope)
+    }
+
+    /// Coil states and forces of the poles in `range` for their drives (voltage law:
+    /// trapezoidal flux update; current law: the current follows the drive).
+    fn coils(
+        &mut self,
+        law: &ControlLaw,
+        range: std::ops::Range<usize>,
+        half: f64,
+        dt: f64,
+        gap: &[f64],
+    ) {
+        match law {
+            ControlLaw::Voltage { .. } => {
+                for p in range {
+                    let h = gap[p];
+                    let r = self.res[p];
+                    let v1 = self.v0[p] + self.size[p] * self.drive[p];
+                    let rhs = self.flux[p] + half * (self.voltage[p] - r * self.current[p] + v1);
+                    let lam = rhs / (1.0 + half * r * h * self.inv_2k[p]);
+                    self.flux_t[p] = lam;
+                    self.current_t[p] = lam * h * self.inv_2k[p];
+                    self.voltage_t[p] = v1;
+                    self.force_t[p] = lam * lam * self.inv_4k[p];
+                }
+            }
+            ControlLaw::Current { .. } => {
+                for p in range {
+                    let h = gap[p];
+                    let i1 = self.i0[p] + self.drive[p];
+                    let lam = i1 / (h * self.inv_2k[p]);
+                    self.voltage_t[p] = self.res[p] * i1 + (lam - self.flux[p]) / dt;
+                    self.flux_t[p] = lam;
+                    self.current_t[p] = i1;
+                    self.force_t[p] = lam * lam * self.inv_4k[p];
+                }
             }
         }
     }
