@@ -397,13 +397,26 @@ fn braking_on_a_curve_follows_the_speed_profile() {
 /// The generalised inertial load does virtual work along a rigid shift of the whole
 /// train equal to the total frame force on all masses: lateral −M v²/R on a zero-cant
 /// circle (every body, including those without a lateral DOF, is carried round), and on
-/// a canted circle lateral −M (v²/R cos φ − g sin φ) and normal −M (v²/R sin φ + g cos φ − g).
+/// a canted circle lateral −M (v²/R cos φ − g sin φ) and normal −M_z (v²/R sin φ +
+/// g cos φ − g), M_z the mass with a vertical DOF (the guidance magnets have none, and
+/// their weight is in neither the statics nor the curve load).
 #[test]
 fn inertial_load_is_the_frame_force_on_every_mass() {
     use guideway::sim::Curving;
     let r = 3300.0;
     let t = train();
     let m: f64 = total_mass(&t);
+    let mz: f64 = t
+        .model
+        .bodies
+        .iter()
+        .filter(|b| !b.rows[2].entries.is_empty())
+        .map(|b| b.mass)
+        .sum();
+    assert!(
+        mz < 0.95 * m,
+        "the SML guidance magnets have no vertical DOF"
+    );
     let lateral = t.model.rigid_motion([0.0, 1.0, 0.0], [0.0; 3]);
     let normal = t.model.rigid_motion([0.0, 0.0, 1.0], [0.0; 3]);
     let work =
@@ -417,7 +430,7 @@ fn inertial_load_is_the_frame_force_on_every_mass() {
         let a = V * V / r;
         let (want_y, want_z) = (
             -m * (a * phi.cos() - 9.80665 * phi.sin()),
-            -m * (a * phi.sin() + 9.80665 * phi.cos() - 9.80665),
+            -mz * (a * phi.sin() + 9.80665 * phi.cos() - 9.80665),
         );
         println!("cant {cant_deg}°: Fy {fy:.1} vs {want_y:.1}, Fz {fz:.1} vs {want_z:.1}");
         // Ω×(Ω×ρ) at the bodies' heights adds ≈ 3e-4 of the lateral term.
@@ -499,4 +512,46 @@ fn transition_peaks_converge_under_step_halving() {
         println!("{n}: {a:.5} vs {b:.5}");
         assert!((a - b).abs() < 0.01 * b, "{n}: {a} at dt, {b} at dt/2");
     }
+}
+
+/// Total levitation force of the poles (frame z), N.
+fn levitation_normal(t: &Train) -> f64 {
+    t.poles
+        .iter()
+        .zip(t.forces())
+        .filter(|(p, _)| p.kind == PoleKind::Levitation)
+        .map(|(p, f)| f * p.direction[2])
+        .sum()
+}
+
+/// A strongly canted balanced curve (R = 2500 m, φ = 15.8°): in the steady state the
+/// levitation poles carry the straight-track load / cos φ (the resultant of gravity and
+/// the centripetal acceleration is normal to the track and 1/cos φ larger), to 0.05 %.
+/// This failed by 0.44 % while the guidance magnets' curve load was handed down in z
+/// although their weight is not in the straight-track statics.
+#[test]
+fn balanced_curve_levitation_carries_the_load_over_cos_phi() {
+    let r = 2500.0;
+    let g = train().model.gravity;
+    let phi = (V * V / (g * r)).atan();
+    let t = train();
+    let straight_total = levitation_normal(&t);
+    let ch = channels(&t, &["magnet[4].lev.left.force"]);
+    let rt = route(RouteSpec::new(SML_GAUGE).circular(2000.0, r, Cant::Angle(phi)));
+    let mut curve =
+        Simulation::on_route(t, None, None, opts(30.0), ch, rt, FrameOrigin::Centreline).unwrap();
+    curve.settle(3.0, 4.0, 1e-5).unwrap();
+    run(&mut curve, 0.5);
+    let want = straight_total / phi.cos();
+    let got = levitation_normal(&curve.train);
+    let rel = (got - want) / want;
+    println!(
+        "levitation total {got:.1} N vs {want:.1} N ({:.4} %)",
+        100.0 * rel
+    );
+    assert!(
+        rel.abs() < 5e-4,
+        "levitation total off by {:.3} %",
+        100.0 * rel
+    );
 }

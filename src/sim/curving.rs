@@ -18,9 +18,14 @@
 //! relative motion of the last committed step (these motion-dependent terms are ≤ 1e-3
 //! of the frame terms on the SML curves, so taking them one step late is harmless).
 //! (2Ω×u̇ ≈ 2 · 0.025 rad/s · 1e-2 m/s = 5e-4 m/s² on the SML curve: small, but kept.)
-//! A body without a DOF along frame y or z (the SML levitation magnets have no y, the
-//! guidance magnets no z) hands that component to the nearest body that has one, at its
-//! own point, so the whole train mass is accelerated round the curve.
+//! A body without a lateral DOF (the SML levitation magnets have no y) hands its frame-y
+//! load to the nearest body that has one, at its own point, so the whole train mass is
+//! accelerated round the curve. A body without a vertical DOF (the SML guidance magnets
+//! have no z) hands nothing along z: the model gives it no vertical mass at all — its
+//! weight is not in the straight-track statics either (the levitation magnets carry
+//! 55.2 t of the car's 61.4 t, as the source's P0 does) — and handing only the curve's
+//! change of it would load the levitation magnets by 11 % of that change too much
+//! (F0·1.0438 instead of F0/cos φ = F0·1.0394 on a balanced R = 2500 m curve).
 //! A run that starts on a curve starts from the straight-track equilibrium: the curving
 //! load arrives as a step at t = 0 (start on a straight before the curve to avoid it).
 //!
@@ -114,7 +119,7 @@ impl Curving {
                     inertia: Vector3::from(b.inertia),
                     rho_centre: Vector3::new(0.0, b.position[1], b.position[2]),
                     ry: carrier_row(model, i, 1),
-                    rz: carrier_row(model, i, 2),
+                    rz: b.rows[2].clone(),
                 });
             }
         }
@@ -234,10 +239,10 @@ fn is_level_straight(f: &TrajectoryFrame) -> bool {
 }
 
 /// Row of a unit force along axis `axis` (1 y, 2 z) at body `i`'s nominal point. A body
-/// that cannot move that way (the SML levitation magnets have no y DOF, the guidance
-/// magnets no z) hands its inertial force to the nearest body that can, at the same
-/// point: it is carried by it in reality (the levitation magnet laterally by the C-frame
-/// and the guidance magnet beside it), and the curving force of its mass is not lost.
+/// that cannot move that way (the SML levitation magnets have no y DOF) hands its
+/// inertial force to the nearest body that can, at the same point: it is carried by it
+/// in reality (the levitation magnet laterally by the C-frame and the guidance magnet
+/// beside it), and the curving force of its mass is not lost.
 fn carrier_row(model: &MultibodyModel, i: usize, axis: usize) -> SparseRow {
     let b = &model.bodies[i];
     if !b.rows[axis].is_empty() {
