@@ -100,6 +100,13 @@ fn decimate(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
     out
 }
 
+/// The maximal runs of points with finite coordinates.
+fn finite_runs(p: &[(f64, f64)]) -> Vec<&[(f64, f64)]> {
+    p.split(|(x, y)| !(x.is_finite() && y.is_finite()))
+        .filter(|r| !r.is_empty())
+        .collect()
+}
+
 fn finite_range(vals: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in vals.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
@@ -234,13 +241,29 @@ where
         .map_err(be)?;
     for (i, (line, p)) in fig.lines.iter().zip(pts).enumerate() {
         let color = PALETTE[i % PALETTE.len()];
+        // A non-finite value (a failed sweep point, a gap) breaks the line: each finite
+        // run is drawn on its own, a lone point as a dot; the legend entry once.
+        let runs = finite_runs(p);
         chart
-            .draw_series(LineSeries::new(p.iter().copied(), color.stroke_width(1)))
+            .draw_series(LineSeries::new(
+                runs.first().map_or(&[][..], |r| r).iter().copied(),
+                color.stroke_width(1),
+            ))
             .map_err(be)?
             .label(line.label.clone())
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });
+        for run in runs.iter().skip(1) {
+            chart
+                .draw_series(LineSeries::new(run.iter().copied(), color.stroke_width(1)))
+                .map_err(be)?;
+        }
+        for run in runs.iter().filter(|r| r.len() == 1) {
+            chart
+                .draw_series([Circle::new(run[0], 2, color.filled())])
+                .map_err(be)?;
+        }
     }
     for (i, v) in fig.vlines.iter().enumerate() {
         let grey = RGBColor(120, 120, 120);
@@ -319,6 +342,24 @@ mod tests {
         for t in ["A sine", "time t [s]", "S [m]", "S", "max"] {
             assert!(texts.contains(&t), "missing text '{t}'");
         }
+    }
+
+    #[test]
+    fn non_finite_points_break_the_line() {
+        let p = [
+            (0.0, 1.0),
+            (1.0, 2.0),
+            (2.0, f64::NAN),
+            (3.0, 1.0),
+            (4.0, f64::INFINITY),
+            (5.0, 3.0),
+            (6.0, 2.0),
+        ];
+        let runs = finite_runs(&p);
+        assert_eq!(runs.len(), 3);
+        assert_eq!(runs[0], &p[0..2]);
+        assert_eq!(runs[1], &p[3..4]);
+        assert_eq!(runs[2], &p[5..7]);
     }
 
     #[test]
