@@ -2,6 +2,8 @@
 //! the per-span `check deck-acceleration`, against the equivalent beam of the same box
 //! section, the closed-form static deflection and `print max abs`.
 
+mod common;
+use common::value;
 use guideway::session::{OutLine, Session};
 use guideway::viaduct::shell::BoxSection;
 
@@ -17,20 +19,6 @@ fn run(s: &mut Session, text: &str) -> Vec<String> {
 }
 
 /// The SI value of the line `NAME = v unit`.
-fn value(lines: &[String], name: &str) -> f64 {
-    let l = lines
-        .iter()
-        .find(|l| l.starts_with(&format!("{name} = ")))
-        .unwrap_or_else(|| panic!("no '{name}' in {lines:?}"));
-    l.split(" = ")
-        .nth(1)
-        .unwrap()
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap()
-}
 
 /// Lines of the per-span check: (span, peak m/s², passes).
 fn spans(lines: &[String]) -> Vec<(usize, f64, bool)> {

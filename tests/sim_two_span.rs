@@ -30,33 +30,20 @@ mod common;
 use guideway::run_control::{CancelToken, NoProgress, RunControl};
 use guideway::sim::channels::{resolve, ChannelSource, Kinematic, PathSeg};
 use guideway::sim::{ChannelDef, Coupling, SimOptions, Simulation};
-use guideway::track::{Side, StraightAlignment};
-use guideway::train::multibody::{ContactDirection, ContactSpec, VehicleSpec};
-use guideway::train::presets::sprung_mass;
+use guideway::track::StraightAlignment;
+use guideway::train::multibody::VehicleSpec;
 use guideway::train::train::{MagnetSystemSpec, Train};
 use guideway::viaduct::modal::ModeTarget;
 use guideway::viaduct::newmark_direct::DirectNewmark;
 use guideway::viaduct::spec::{Continuity, GirderSpec};
 use guideway::viaduct::stepper::StepOptions;
-use guideway::viaduct::{BeamSection, DampingSpec, Viaduct, ViaductSpec};
+use guideway::viaduct::{DampingSpec, Viaduct, ViaductSpec};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-const L: f64 = 24.768;
-const START: f64 = 2.0;
-const G: f64 = 9.81;
+use common::beam_vehicle::{peak_abs, section, train_length, vehicle, G, L, START};
 /// Modes of each family in the reference solutions (up to βL ≈ 12.25π).
 const MODES_PER_FAMILY: usize = 12;
-
-/// The SML girder as an Euler–Bernoulli beam (no shear deformation, no rotary inertia).
-fn section() -> BeamSection {
-    BeamSection {
-        shear_factor_y: None,
-        shear_factor_z: None,
-        rotary_inertia: false,
-        ..BeamSection::sml_girder()
-    }
-}
 
 fn ei_m() -> (f64, f64) {
     let s = section();
@@ -229,16 +216,7 @@ fn the_language_builds_a_continuous_viaduct() {
     let vert: Vec<f64> = cont
         .iter()
         .filter(|l| l.ends_with("(vertical)"))
-        .map(|l| {
-            l.split(" = ")
-                .nth(1)
-                .unwrap()
-                .split(' ')
-                .next()
-                .unwrap()
-                .parse()
-                .unwrap()
-        })
+        .map(|l| common::number(l))
         .collect();
     let ratio = vert[1] / vert[0];
     let eb = (pinned_clamped_root(1) / PI).powi(2);
@@ -343,28 +321,11 @@ fn moving_force_modal(md: &Mode, p: f64, v: f64, tau: f64) -> f64 {
 
 // ---------------------------------------------------------------- coupled solver
 
-/// A sprung mass with its contact split over both rails (no torsion of the girder).
-fn vehicle(ms: f64, mu: f64, k: f64, c: f64, kc: f64) -> VehicleSpec {
-    let mut v = sprung_mass(ms, mu, k, c, kc / 2.0);
-    let mut right: ContactSpec = v.contacts[0].clone();
-    right.name = "wheel.contact.right".into();
-    right.side = Side::Right;
-    assert_eq!(right.direction, ContactDirection::Vertical);
-    v.contacts.push(right);
-    v
-}
-
 struct Run {
     t: Vec<f64>,
     /// Midspan vertical displacement of span 1 and span 2, m (up).
     mid: [Vec<f64>; 2],
     body_acc: Vec<f64>,
-}
-
-fn train_length(v: &VehicleSpec) -> f64 {
-    let xs: Vec<f64> = v.contacts.iter().map(|c| c.at[0]).collect();
-    xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-        - xs.iter().cloned().fold(f64::INFINITY, f64::min)
 }
 
 fn simulate(v: &VehicleSpec, body_name: &str, speed: f64, dt: f64, coupling: Coupling) -> Run {
@@ -435,10 +396,6 @@ fn simulate(v: &VehicleSpec, body_name: &str, speed: f64, dt: f64, coupling: Cou
         ],
         body_acc: g.series["body.az"].values.to_vec(),
     }
-}
-
-fn peak_abs(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |a, b| a.max(b.abs()))
 }
 
 /// Max |a − b| over the history, with b sampled at a's times (b on a finer grid).
@@ -555,7 +512,7 @@ fn reference(
         out.mid[0].push(at(&y, 0.5 * L));
         out.mid[1].push(at(&y, 1.5 * L));
         out.body_acc.push(acc[2 * n + 3]);
-        rk4_step(&deriv, t, dt, &mut y, &mut work);
+        common::rk4_step(&deriv, t, dt, &mut y, &mut work);
     }
     out
 }
@@ -609,33 +566,4 @@ fn a_train_of_sprung_masses_matches_the_modal_reference() {
     let t_end = *run.t.last().unwrap();
     let r = reference(n_veh, d, p, v, t_end, 5e-6);
     compare_with_reference(&run, &r, "train of 3");
-}
-
-/// One classical Runge–Kutta step of y' = f(t, y); `work` holds four stage vectors and
-/// a temporary of the size of y.
-fn rk4_step(
-    f: &dyn Fn(f64, &[f64], &mut [f64]),
-    t: f64,
-    dt: f64,
-    y: &mut [f64],
-    work: &mut [Vec<f64>; 5],
-) {
-    let n = y.len();
-    let [k1, k2, k3, k4, tmp] = work;
-    f(t, y, k1);
-    for j in 0..n {
-        tmp[j] = y[j] + 0.5 * dt * k1[j];
-    }
-    f(t + 0.5 * dt, tmp, k2);
-    for j in 0..n {
-        tmp[j] = y[j] + 0.5 * dt * k2[j];
-    }
-    f(t + 0.5 * dt, tmp, k3);
-    for j in 0..n {
-        tmp[j] = y[j] + dt * k3[j];
-    }
-    f(t + dt, tmp, k4);
-    for j in 0..n {
-        y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-    }
 }

@@ -7,35 +7,23 @@
 //! - the soft-suspension limit, where the sprung mass tends to the moving force;
 //! - time-step convergence of the peaks.
 
+mod common;
 use guideway::run_control::{CancelToken, NoProgress, RunControl};
 use guideway::sim::channels::{resolve, ChannelSource, Kinematic, PathSeg};
 use guideway::sim::{ChannelDef, Coupling, Scheme, SimOptions, Simulation};
-use guideway::track::{Side, StraightAlignment};
-use guideway::train::multibody::{ContactDirection, ContactSpec, VehicleSpec};
-use guideway::train::presets::sprung_mass;
+use guideway::track::StraightAlignment;
+use guideway::train::multibody::VehicleSpec;
 use guideway::train::train::{MagnetSystemSpec, Train};
 use guideway::viaduct::central_difference::CentralDifference;
 use guideway::viaduct::newmark_direct::DirectNewmark;
 use guideway::viaduct::spec::GirderSpec;
 use guideway::viaduct::stepper::StepOptions;
 use guideway::viaduct::stepper::Stepper;
-use guideway::viaduct::{BeamSection, DampingSpec, Viaduct, ViaductSpec};
+use guideway::viaduct::{DampingSpec, Viaduct, ViaductSpec};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-const L: f64 = 24.768;
-const START: f64 = 2.0;
-const G: f64 = 9.81;
-
-/// The SML girder as an Euler–Bernoulli beam (no shear deformation, no rotary inertia).
-fn section() -> BeamSection {
-    BeamSection {
-        shear_factor_y: None,
-        shear_factor_z: None,
-        rotary_inertia: false,
-        ..BeamSection::sml_girder()
-    }
-}
+use common::beam_vehicle::{peak_abs, section, train_length, vehicle, G, L, START};
 
 fn beam() -> Arc<Viaduct> {
     let mut spec = ViaductSpec::simply_supported(1, L, GirderSpec::Section(section()));
@@ -49,28 +37,10 @@ fn beam() -> Arc<Viaduct> {
     Arc::new(Viaduct::build(&spec, &route).unwrap())
 }
 
-/// A sprung mass with its contact split over both rails (no torsion of the girder).
-fn vehicle(ms: f64, mu: f64, k: f64, c: f64, kc: f64) -> VehicleSpec {
-    let mut v = sprung_mass(ms, mu, k, c, kc / 2.0);
-    let mut right: ContactSpec = v.contacts[0].clone();
-    right.name = "wheel.contact.right".into();
-    right.side = Side::Right;
-    assert_eq!(right.direction, ContactDirection::Vertical);
-    v.contacts.push(right);
-    v
-}
-
 struct Run {
     t: Vec<f64>,
     mid: Vec<f64>,
     body_acc: Vec<f64>,
-}
-
-/// Distance from the first to the last contact of a vehicle spec, m.
-fn train_length(v: &VehicleSpec) -> f64 {
-    let xs: Vec<f64> = v.contacts.iter().map(|c| c.at[0]).collect();
-    xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-        - xs.iter().cloned().fold(f64::INFINITY, f64::min)
 }
 
 fn simulate(v: &VehicleSpec, speed: f64, dt: f64, coupling: Coupling) -> Run {
@@ -186,10 +156,6 @@ fn moving_force_midspan(p: f64, v: f64, t: f64, nmax: usize) -> f64 {
     w
 }
 
-fn peak_abs(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |a, b| a.max(b.abs()))
-}
-
 #[test]
 fn moving_force_mode_follows_the_closed_form() {
     let (ms, mu) = (20_000.0, 2_000.0);
@@ -293,7 +259,7 @@ fn reference_sprung_mass(
                 .sum::<f64>(),
         );
         out.body_acc.push(acc[2 * n + 3]);
-        rk4_step(&deriv, t, dt, &mut y, &mut work);
+        common::rk4_step(&deriv, t, dt, &mut y, &mut work);
     }
     out
 }
@@ -451,7 +417,7 @@ fn reference_train(
                 .map(|j| y[j] * ((j + 1) as f64 * PI / 2.0).sin())
                 .sum::<f64>(),
         );
-        rk4_step(&deriv, t, dt, &mut y, &mut work);
+        common::rk4_step(&deriv, t, dt, &mut y, &mut work);
     }
     (ts, mids)
 }
@@ -480,33 +446,4 @@ fn a_train_of_sprung_masses_matches_the_reference_integration() {
         err < 0.015 * scale,
         "midspan: max error {err:.3e} m vs peak {scale:.3e} m"
     );
-}
-
-/// One classical Runge–Kutta step of y' = f(t, y); `work` holds four stage vectors and
-/// a temporary of the size of y.
-fn rk4_step(
-    f: &dyn Fn(f64, &[f64], &mut [f64]),
-    t: f64,
-    dt: f64,
-    y: &mut [f64],
-    work: &mut [Vec<f64>; 5],
-) {
-    let n = y.len();
-    let [k1, k2, k3, k4, tmp] = work;
-    f(t, y, k1);
-    for j in 0..n {
-        tmp[j] = y[j] + 0.5 * dt * k1[j];
-    }
-    f(t + 0.5 * dt, tmp, k2);
-    for j in 0..n {
-        tmp[j] = y[j] + 0.5 * dt * k2[j];
-    }
-    f(t + 0.5 * dt, tmp, k3);
-    for j in 0..n {
-        tmp[j] = y[j] + dt * k3[j];
-    }
-    f(t + dt, tmp, k4);
-    for j in 0..n {
-        y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-    }
 }

@@ -3,6 +3,7 @@
 //! unit — statically (equilibrium, 1e-6 relative) and, in a run, the loads minus the
 //! unit's own inertia (checked here against the rail mass × acceleration, 1 %).
 
+mod common;
 use guideway::track::{Side, StraightAlignment};
 use guideway::viaduct::newmark_direct::DirectNewmark;
 use guideway::viaduct::probe::ProbeState;
@@ -157,15 +158,7 @@ fn bracket_channels_in_a_run() {
     )
     .unwrap_or_else(|d| panic!("{d}"));
     let line = out.iter().find(|l| l.starts_with("min bracket")).unwrap();
-    let v: f64 = line
-        .split(" = ")
-        .nth(1)
-        .unwrap()
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
+    let v = common::number(line);
     // One SML car: 192 P0 ≈ 5.4e5 N over 4 magnets × 2 sides per 3.096 m unit; a bracket
     // carries roughly a quarter of a unit's share: well above 1 kN and below the car weight.
     assert!(v < -1e3 && v > -1e5, "min bracket fz {v}");

@@ -124,35 +124,32 @@ impl GridProfile {
         })
     }
 
-    /// Value and slope at `x` by cubic Hermite interpolation (clamped to the grid).
+    /// Interval index, local coordinate t ∈ [0, 1] and its end nodes at `x` (clamped).
     #[inline]
-    pub fn value_and_slope(&self, x: f64) -> (f64, f64) {
+    fn interval(&self, x: f64) -> (f64, [f64; 2], [f64; 2]) {
         let u = x * self.inv_dx - self.j0 as f64;
         let last = self.nodes.len() - 2;
         let i = (u.floor().max(0.0) as usize).min(last);
         let t = (u - i as f64).clamp(0.0, 1.0);
-        let ([y0, m0], [y1, m1]) = (self.nodes[i], self.nodes[i + 1]);
+        (t, self.nodes[i], self.nodes[i + 1])
+    }
+
+    /// Value and slope at `x` by cubic Hermite interpolation (clamped to the grid).
+    #[inline]
+    pub fn value_and_slope(&self, x: f64) -> (f64, f64) {
+        let (t, [y0, m0], [y1, m1]) = self.interval(x);
         let t2 = t * t;
-        let t3 = t2 * t;
-        let value = (2.0 * t3 - 3.0 * t2 + 1.0) * y0
-            + (t3 - 2.0 * t2 + t) * m0
-            + (-2.0 * t3 + 3.0 * t2) * y1
-            + (t3 - t2) * m1;
         let dv = (6.0 * t2 - 6.0 * t) * y0
             + (3.0 * t2 - 4.0 * t + 1.0) * m0
             + (-6.0 * t2 + 6.0 * t) * y1
             + (3.0 * t2 - 2.0 * t) * m1;
-        (value, dv * self.inv_dx)
+        (self.value(x), dv * self.inv_dx)
     }
 
     /// Value at `x` (the Hermite value alone: the per-pole query needs no slope).
     #[inline]
     pub fn value(&self, x: f64) -> f64 {
-        let u = x * self.inv_dx - self.j0 as f64;
-        let last = self.nodes.len() - 2;
-        let i = (u.floor().max(0.0) as usize).min(last);
-        let t = (u - i as f64).clamp(0.0, 1.0);
-        let ([y0, m0], [y1, m1]) = (self.nodes[i], self.nodes[i + 1]);
+        let (t, [y0, m0], [y1, m1]) = self.interval(x);
         let t2 = t * t;
         let t3 = t2 * t;
         (2.0 * t3 - 3.0 * t2 + 1.0) * y0

@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests that drive a session.
 #![allow(dead_code)]
 
+pub mod beam_vehicle;
+
 use guideway::session::{OutLine, Session};
 
 /// Run a script, panicking with the diagnostic on error; the query results.
@@ -29,12 +31,43 @@ pub fn value(lines: &[String], name: &str) -> f64 {
         .iter()
         .find(|l| l.starts_with(&format!("{name} = ")))
         .unwrap_or_else(|| panic!("no {name} in {lines:?}"));
-    l.split(" = ")
+    number(l)
+}
+
+/// The number of one `name = value unit` line.
+pub fn number(line: &str) -> f64 {
+    line.split(" = ")
         .nth(1)
-        .unwrap()
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap()
+        .and_then(|v| v.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no number in '{line}'"))
+}
+
+/// One classical Runge–Kutta step of y' = f(t, y); `work` holds four stage vectors and
+/// a temporary of the size of y.
+pub fn rk4_step(
+    f: &dyn Fn(f64, &[f64], &mut [f64]),
+    t: f64,
+    dt: f64,
+    y: &mut [f64],
+    work: &mut [Vec<f64>; 5],
+) {
+    let n = y.len();
+    let [k1, k2, k3, k4, tmp] = work;
+    f(t, y, k1);
+    for j in 0..n {
+        tmp[j] = y[j] + 0.5 * dt * k1[j];
+    }
+    f(t + 0.5 * dt, tmp, k2);
+    for j in 0..n {
+        tmp[j] = y[j] + 0.5 * dt * k2[j];
+    }
+    f(t + 0.5 * dt, tmp, k3);
+    for j in 0..n {
+        tmp[j] = y[j] + dt * k3[j];
+    }
+    f(t + dt, tmp, k4);
+    for j in 0..n {
+        y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+    }
 }
