@@ -482,7 +482,7 @@ const VIADUCT_KEYS: &[KeySpec] = &[
     int("spans", 5, 1, 200, "number of spans"),
     num("start", L, "m", Def::Num(0.0), 0.0, INF, "arc position of the first span's start on the route"),
     num("span", L, "m", Def::Num(24.768), 1.0, 200.0, "span length (SML: 8 functional units of 3.096 m)"),
-    choice("girder", &["sml", "sml-light", "shell", "user"], Def::Word("sml"), "girder section: calibrated SML equivalent beam (12.6 t/m), the lighter 7 t/m reading, shell (the SML box girder as flat shells: 1.6 m deep, 2.8 m top slab, slabs 0.40/0.30 m, webs 0.40 m, 7.1 t/m, f1 about 6 Hz; deck[n].* channels; runs with method=direct), or user"),
+    choice("girder", &["sml", "sml-light", "shell", "user"], Def::Word("sml"), "girder section: calibrated SML equivalent beam (12.6 t/m), the lighter 7 t/m reading, shell (the SML box girder as flat shells: 1.6 m deep, 2.8 m top slab, slabs 0.40/0.30 m, webs 0.40 m, 7.1 t/m, f1 about 6 Hz; deck[n].* channels; steps with method=substructure by default), or user"),
     choice("mesh", &["fine", "coarse"], Def::Word("fine"), "shell girder mesh: fine (0.35 m across, 2 elements per bracket pitch) or coarse (0.7 m, 1 per pitch: faster, softer local deck)"),
     num("mass", MPL, "t/m", Def::None, 0.0, INF, "user girder mass per length"),
     num("ei", EI, "N*m^2", Def::None, 0.0, INF, "user girder vertical bending stiffness"),
@@ -502,8 +502,8 @@ const VIADUCT_KEYS: &[KeySpec] = &[
     num("f2", F, "Hz", Def::Num(500.0), 0.0, INF, "second Rayleigh frequency"),
     choice("damping", &["rayleigh", "source"], Def::Word("rayleigh"), "Rayleigh from (zeta, f1, f2), or the source's printed alpha = 0.2368, beta = 8.8e-5"),
     int("elements", 4, 1, 64, "girder elements per functional unit (mesh density)"),
-    num("cutoff", F, "Hz", Def::Num(1000.0), 1.0, INF, "modal cut-off frequency"),
-    choice("method", &["direct", "modal"], Def::Word("direct"), "time integration: direct implicit Newmark (sparse Cholesky, factored once) or modal superposition with static correction (girder=shell needs direct)"),
+    num("cutoff", F, "Hz", Def::None, 1.0, INF, "modal cut-off frequency: global modes for method=modal (default 1000 Hz), fixed-interface span modes for method=substructure (default 1500 Hz)"),
+    choice("method", &["direct", "modal", "substructure"], Def::Word("direct"), "time integration: direct implicit Newmark (sparse Cholesky, factored once; the default, except for girder=shell left at the default), modal superposition with static correction, or substructure (span-wise Craig-Bampton: each span's modes with its interface held up to the cut-off plus the static correction of the rest at the rail DOFs, spans coupled through bearings and piers; identical spans share one reduction, cached for the session; the default for girder=shell, about 20x faster than direct there)"),
 ];
 
 const ROUTE_KEYS: &[KeySpec] = &[

@@ -77,6 +77,7 @@ pub mod spring;
 pub mod stepper;
 pub mod structure;
 pub mod sturm;
+pub mod substructure;
 pub mod timoshenko;
 
 pub use damping::DampingSpec;

@@ -42,6 +42,11 @@ impl TripletBuilder {
         }
     }
 
+    /// Add one entry (row, col, value) in reduced DOFs.
+    pub fn push(&mut self, r: usize, c: usize, v: f64) {
+        self.entries.push((r, c, v));
+    }
+
     /// Sum duplicates and store as CSC.
     pub fn build(mut self, n: usize) -> SymCsc {
         self.entries.sort_unstable_by_key(|&(r, c, _)| (c, r));

@@ -1,6 +1,7 @@
 //! Viaduct objects → viaduct specs and steppers.
 
 use crate::lang::CommandError;
+use crate::model::param::Provenance;
 use crate::model::Object;
 use crate::track::Alignment;
 use crate::viaduct::modal::ModeTarget;
@@ -11,6 +12,7 @@ use crate::viaduct::spec::{
     BearingSpec, ElasticBearings, GirderSpec, PierSpec, RailSpec, RailUnits,
 };
 use crate::viaduct::stepper::{StepOptions, Stepper};
+use crate::viaduct::substructure::stepper::{SubstructureOptions, SubstructureStepper};
 use crate::viaduct::{BeamSection, DampingSpec, Viaduct, ViaductSpec};
 use std::sync::Arc;
 
@@ -153,15 +155,20 @@ pub fn stepper(
             .map_err(|e| err(o, e))?;
         return Ok(Box::new(cd));
     }
-    // The modal stepper can stall on shell models (thousands of closely spaced local
-    // deck modes below the cut-off): shell girders step directly.
+    // The global modal stepper stalls on shell models (thousands of closely spaced local
+    // deck modes below the cut-off): shell girders step substructured (default) or directly.
     let shell = o.word("girder").as_deref() == Some("shell");
-    if shell && o.word("method").as_deref() == Some("modal") {
-        return Err(err(o, "girder=shell needs method=direct (the modal stepper stalls on the many local deck modes); drop method=modal"));
+    // `method` left at its default means: substructure for a shell girder, direct otherwise.
+    let method = match o.provenance("method") {
+        Provenance::Default if shell => Some("substructure".to_string()),
+        _ => o.word("method"),
+    };
+    if shell && method.as_deref() == Some("modal") {
+        return Err(err(o, "girder=shell cannot use method=modal (the global mode solve stalls on the many local deck modes): use method=substructure (default) or method=direct"));
     }
-    Ok(match o.word("method").as_deref() {
-        _ if shell => Box::new(DirectNewmark::new(v, step).map_err(|e| err(o, e))?),
+    Ok(match method.as_deref() {
         Some("direct") => Box::new(DirectNewmark::new(v, step).map_err(|e| err(o, e))?),
+        Some("substructure") => substructured(o, v, step)?,
         _ => {
             let cutoff = o.f64("cutoff").unwrap_or(1000.0);
             let opts = ModalOptions {
@@ -172,4 +179,20 @@ pub fn stepper(
             Box::new(ModalStepper::new(v, opts).map_err(|e| err(o, e))?)
         }
     })
+}
+
+/// The span-wise substructured stepper (reductions cached process-wide).
+fn substructured(
+    o: &Object,
+    v: Arc<Viaduct>,
+    step: StepOptions,
+) -> Result<Box<dyn Stepper>, CommandError> {
+    let opts = SubstructureOptions {
+        step,
+        cutoff_hz: o.f64("cutoff").unwrap_or(1500.0),
+        static_correction: true,
+    };
+    Ok(Box::new(
+        SubstructureStepper::new(v, opts).map_err(|e| err(o, e))?,
+    ))
 }

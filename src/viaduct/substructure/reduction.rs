@@ -1,0 +1,236 @@
+//! The Craig–Bampton reduction of one span with residual flexibility at its rail DOFs:
+//! u_i = Φ q + Ψ u_b + R f_r, where Φ are the fixed-interface modes up to the cut-off
+//! (interface DOFs held, [`super::window_modes`]), Ψ = −K_ii⁻¹ K_ib the constraint modes,
+//! and R = (K_ii⁻¹ − Φ Ω⁻² Φᵀ) restricted to the DOFs the rail loads act on — the static
+//! response of the truncated modes (a small dense block: a mat-vec per step, no sparse
+//! solve). Statics are exact: q = Ω⁻² Φᵀ f gives u_i = K_ii⁻¹ f_i + Ψ u_b.
+
+use super::super::error::ViaductError;
+use super::super::sparse::{Factor, SymCsc, TripletBuilder};
+use super::window_modes::{modes_below, SolveStats};
+use nalgebra::DMatrix;
+use std::time::Instant;
+
+/// The matrices of one span that define its reduction (local numbering: interior DOFs,
+/// then the interface DOFs the span touches).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpanMatrices {
+    pub k_ii: SymCsc,
+    pub m_ii: SymCsc,
+    /// n_i × n_bl, column-major.
+    pub k_ib: DMatrix<f64>,
+    pub m_ib: DMatrix<f64>,
+    /// Local interior indices of the DOFs rail loads act on, sorted.
+    pub rail: Vec<usize>,
+}
+
+impl SpanMatrices {
+    /// Extract span `interior` (global reduced DOFs, sorted) coupled to `boundary`
+    /// (global interface DOFs, sorted) from the global K and M.
+    pub fn extract(
+        k: &SymCsc,
+        m: &SymCsc,
+        interior: &[usize],
+        boundary: &[usize],
+        local: &[usize],
+        is_interior: impl Fn(usize) -> bool,
+        rail: Vec<usize>,
+    ) -> Self {
+        let bpos = |g: usize| boundary.binary_search(&g).ok();
+        let n_i = interior.len();
+        let take = |a: &SymCsc| {
+            let mut t = TripletBuilder::default();
+            let mut ib = DMatrix::zeros(n_i, boundary.len());
+            for (lc, &c) in interior.iter().enumerate() {
+                for p in a.col_ptr[c]..a.col_ptr[c + 1] {
+                    let r = a.rows[p];
+                    if is_interior(r) {
+                        t.push(local[r], lc, a.vals[p]);
+                    } else if let Some(b) = bpos(r) {
+                        ib[(lc, b)] = a.vals[p];
+                    }
+                }
+            }
+            (t.build(n_i), ib)
+        };
+        let (k_ii, k_ib) = take(k);
+        let (m_ii, m_ib) = take(m);
+        Self {
+            k_ii,
+            m_ii,
+            k_ib,
+            m_ib,
+            rail,
+        }
+    }
+
+    /// Same span up to rounding (spans that differ by a rigid motion assemble to the same
+    /// matrices in their node frames, to a few ulps).
+    pub fn same_as(&self, o: &SpanMatrices) -> bool {
+        let close = |a: &[f64], b: &[f64]| {
+            let big = a.iter().fold(0.0_f64, |x, v| x.max(v.abs()));
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 * big)
+        };
+        self.rail == o.rail
+            && self.k_ii.col_ptr == o.k_ii.col_ptr
+            && self.k_ii.rows == o.k_ii.rows
+            && self.m_ii.col_ptr == o.m_ii.col_ptr
+            && self.m_ii.rows == o.m_ii.rows
+            && self.k_ib.shape() == o.k_ib.shape()
+            && close(&self.k_ii.vals, &o.k_ii.vals)
+            && close(&self.m_ii.vals, &o.m_ii.vals)
+            && close(self.k_ib.as_slice(), o.k_ib.as_slice())
+            && close(self.m_ib.as_slice(), o.m_ib.as_slice())
+    }
+
+    /// A hash of the sparsity structure and sizes (the cache's first-level key).
+    pub fn structure_hash(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.k_ii.n.hash(&mut h);
+        self.k_ii.col_ptr.hash(&mut h);
+        self.k_ii.rows.hash(&mut h);
+        self.m_ii.rows.hash(&mut h);
+        self.k_ib.shape().hash(&mut h);
+        self.rail.hash(&mut h);
+        h.finish()
+    }
+}
+
+/// Timings and sizes of one reduction.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ReductionStats {
+    pub interior: usize,
+    pub boundary: usize,
+    pub rail: usize,
+    pub modes: usize,
+    pub solve: SolveStats,
+    /// Wall time of the mode solve and of the rest (constraint modes, residual block), s.
+    pub modes_s: f64,
+    pub rest_s: f64,
+}
+
+/// One span's reduction.
+pub struct SpanReduction {
+    pub matrices: SpanMatrices,
+    pub cutoff_hz: f64,
+    /// Fixed-interface circular frequencies, rad/s.
+    pub omega: Vec<f64>,
+    /// Fixed-interface modes, n_i × n_m (mass-normalised).
+    pub phi: DMatrix<f64>,
+    /// Constraint modes −K_ii⁻¹ K_ib, n_i × n_bl.
+    pub psi: DMatrix<f64>,
+    /// Φ and Ψ at the rail DOFs.
+    pub phi_r: DMatrix<f64>,
+    pub psi_r: DMatrix<f64>,
+    /// Residual flexibility at the rail DOFs, n_r × n_r.
+    pub resid: DMatrix<f64>,
+    /// Interface stiffness and mass added by the span: K_bi Ψ and
+    /// Ψᵀ M_ii Ψ + Ψᵀ M_ib + M_bi Ψ (n_bl × n_bl).
+    pub k_hat: DMatrix<f64>,
+    pub m_hat: DMatrix<f64>,
+    /// Modal–interface mass coupling Φᵀ (M_ii Ψ + M_ib), n_m × n_bl.
+    pub m_qb: DMatrix<f64>,
+    /// K_ii factor (residual-flexibility rows for probes).
+    pub factor: Factor,
+    pub stats: ReductionStats,
+}
+
+impl std::fmt::Debug for SpanReduction {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SpanReduction")
+            .field("cutoff_hz", &self.cutoff_hz)
+            .field("stats", &self.stats)
+            .finish()
+    }
+}
+
+impl SpanReduction {
+    /// Reduce one span: modes up to `cutoff_hz`, constraint modes, residual block.
+    pub fn new(matrices: SpanMatrices, cutoff_hz: f64) -> Result<Self, ViaductError> {
+        let t0 = Instant::now();
+        let (k, m) = (&matrices.k_ii, &matrices.m_ii);
+        let n = k.n;
+        let (modes, solve) = modes_below(k, m, cutoff_hz)?;
+        let modes_s = t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
+        let nm = modes.len();
+        let phi = DMatrix::from_column_slice(n, nm, &modes.shapes);
+        let factor = k.cholesky("the stiffness of a span with its interface held")?;
+        let nb = matrices.k_ib.ncols();
+        let mut psi = -matrices.k_ib.clone();
+        factor.solve_many_in_place(psi.as_mut_slice(), nb);
+        let k_hat = matrices.k_ib.transpose() * &psi;
+        let k_hat = (&k_hat + k_hat.transpose()) * 0.5;
+        let mut m_psi = DMatrix::zeros(n, nb);
+        for j in 0..nb {
+            m.mul_vec(psi.column(j).as_slice(), m_psi.column_mut(j).as_mut_slice());
+        }
+        let m_hat = psi.transpose() * &m_psi
+            + psi.transpose() * &matrices.m_ib
+            + matrices.m_ib.transpose() * &psi;
+        let m_hat = (&m_hat + m_hat.transpose()) * 0.5;
+        let m_qb = phi.transpose() * (m_psi + &matrices.m_ib);
+        let rail = &matrices.rail;
+        let nr = rail.len();
+        let phi_r = DMatrix::from_fn(nr, nm, |r, j| phi[(rail[r], j)]);
+        let psi_r = DMatrix::from_fn(nr, nb, |r, j| psi[(rail[r], j)]);
+        // R = K_ii⁻¹ at the rail DOFs less the kept modes' static part.
+        let mut e = DMatrix::zeros(n, nr);
+        for (c, &r) in rail.iter().enumerate() {
+            e[(r, c)] = 1.0;
+        }
+        factor.solve_many_in_place(e.as_mut_slice(), nr);
+        let inv_w2 = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+            nm,
+            modes.omega.iter().map(|w| 1.0 / (w * w)),
+        ));
+        let kept = &phi_r * inv_w2 * phi_r.transpose();
+        let resid = DMatrix::from_fn(nr, nr, |r, c| {
+            0.5 * (e[(rail[r], c)] + e[(rail[c], r)]) - kept[(r, c)]
+        });
+        let stats = ReductionStats {
+            interior: n,
+            boundary: nb,
+            rail: nr,
+            modes: nm,
+            solve,
+            modes_s,
+            rest_s: t1.elapsed().as_secs_f64(),
+        };
+        Ok(Self {
+            matrices,
+            cutoff_hz,
+            omega: modes.omega,
+            phi,
+            psi,
+            phi_r,
+            psi_r,
+            resid,
+            k_hat,
+            m_hat,
+            m_qb,
+            factor,
+            stats,
+        })
+    }
+
+    /// The residual-flexibility row of interior DOF `li` against the rail DOFs (for
+    /// probes off the rails): (K_ii⁻¹ e_li − Φ Ω⁻² Φ_liᵀ) at the rail DOFs.
+    pub fn resid_row(&self, li: usize) -> Vec<f64> {
+        let n = self.phi.nrows();
+        let mut e = vec![0.0; n];
+        e[li] = 1.0;
+        self.factor.solve_in_place(&mut e);
+        let nm = self.omega.len();
+        let w: Vec<f64> = (0..nm)
+            .map(|j| self.phi[(li, j)] / (self.omega[j] * self.omega[j]))
+            .collect();
+        self.matrices
+            .rail
+            .iter()
+            .enumerate()
+            .map(|(r, &g)| e[g] - (0..nm).map(|j| self.phi_r[(r, j)] * w[j]).sum::<f64>())
+            .collect()
+    }
+}

@@ -1,0 +1,127 @@
+//! A sparse LDLᵀ factor of K − σM (indefinite for σ inside the spectrum): solves for
+//! shift-invert iterations and, from the signs of D, the Sturm count of eigenvalues
+//! below σ (Sylvester's law of inertia). The symbolic analysis (AMD ordering, supernodes)
+//! is done once per pattern and shared by every shift.
+
+use super::super::error::ViaductError;
+use super::super::sparse::SymCsc;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
+use faer::sparse::linalg::cholesky::supernodal::SupernodalLdltRef;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Conj, MatMut, Par, Side};
+use std::sync::Arc;
+
+/// The lower triangle of a (both-triangle) [`SymCsc`] as a faer matrix.
+fn lower(a: &SymCsc) -> Result<SparseColMat<usize, f64>, ViaductError> {
+    let trip: Vec<Triplet<usize, usize, f64>> = (0..a.n)
+        .flat_map(|c| (a.col_ptr[c]..a.col_ptr[c + 1]).map(move |k| (c, k)))
+        .filter(|&(c, k)| a.rows[k] >= c)
+        .map(|(c, k)| Triplet::new(a.rows[k], c, a.vals[k]))
+        .collect();
+    SparseColMat::try_new_from_triplets(a.n, a.n, &trip)
+        .map_err(|_| ViaductError::InvalidStep("sparse matrix creation failed".into()))
+}
+
+/// The pencil (K, M) of one substructure with its shared symbolic factorisation.
+pub struct Pencil<'a> {
+    pub k: &'a SymCsc,
+    pub m: &'a SymCsc,
+    symbolic: Arc<SymbolicCholesky<usize>>,
+}
+
+/// LDLᵀ of K − σM.
+pub struct ShiftedFactor {
+    symbolic: Arc<SymbolicCholesky<usize>>,
+    values: Vec<f64>,
+    n: usize,
+    /// The shift σ.
+    pub sigma: f64,
+    /// Number of negative pivots = eigenvalues below σ.
+    pub below: usize,
+}
+
+impl<'a> Pencil<'a> {
+    pub fn new(k: &'a SymCsc, m: &'a SymCsc) -> Result<Self, ViaductError> {
+        let a = lower(&SymCsc::combine(&[(k, 1.0), (m, 1.0)]))?;
+        let symbolic = factorize_symbolic_cholesky(
+            a.symbolic(),
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            Default::default(),
+        )
+        .map_err(|_| ViaductError::InvalidStep("symbolic LDLᵀ analysis failed".into()))?;
+        Ok(Self {
+            k,
+            m,
+            symbolic: Arc::new(symbolic),
+        })
+    }
+
+    /// Factor K − σM. A zero pivot (σ an eigenvalue to rounding) is an error: shift again.
+    pub fn factor(&self, sigma: f64) -> Result<ShiftedFactor, ViaductError> {
+        // `combine` keeps the union pattern of K and M, as in the symbolic analysis.
+        let shifted = lower(&SymCsc::combine(&[(self.k, 1.0), (self.m, -sigma)]))?;
+        let sym = &*self.symbolic;
+        let mut values = vec![0.0; sym.len_val()];
+        let mut buf =
+            MemBuffer::new(sym.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()));
+        sym.factorize_numeric_ldlt(
+            &mut values,
+            shifted.as_ref(),
+            Side::Lower,
+            LdltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut buf),
+            Default::default(),
+        )
+        .map_err(|_| {
+            ViaductError::InvalidStep(format!("LDLᵀ of K − σM failed at σ = {sigma:e}"))
+        })?;
+        let below = negative_pivots(sym, &values);
+        Ok(ShiftedFactor {
+            symbolic: self.symbolic.clone(),
+            values,
+            n: self.k.n,
+            sigma,
+            below,
+        })
+    }
+}
+
+fn negative_pivots(sym: &SymbolicCholesky<usize>, values: &[f64]) -> usize {
+    match sym.raw() {
+        SymbolicCholeskyRaw::Simplicial(s) => {
+            let (cp, ri) = (s.col_ptr(), s.row_idx());
+            (0..s.nrows())
+                .filter(|&j| (cp[j]..cp[j + 1]).any(|p| ri[p] == j && values[p] < 0.0))
+                .count()
+        }
+        SymbolicCholeskyRaw::Supernodal(s) => {
+            let f = SupernodalLdltRef::new(s, values);
+            (0..s.n_supernodes())
+                .map(|k| {
+                    let l = f.supernode(k).val();
+                    (0..l.ncols()).filter(|&j| l[(j, j)] < 0.0).count()
+                })
+                .sum()
+        }
+    }
+}
+
+impl ShiftedFactor {
+    /// Solve (K − σM) X = B for `k` columns stored column-major in `b`.
+    pub fn solve_many_in_place(&self, b: &mut [f64], k: usize) {
+        let f = LdltRef::new(&self.symbolic, &self.values);
+        let mut buf = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(k, Par::Seq));
+        f.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(b, self.n, k),
+            Par::Seq,
+            MemStack::new(&mut buf),
+        );
+    }
+}

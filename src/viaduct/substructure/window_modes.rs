@@ -1,0 +1,341 @@
+//! Every mode of a substructure below a cut-off, by spectrum slicing: the interval
+//! [0, λ_cut] is cut into windows holding at most `WINDOW` eigenvalues each (Sturm counts
+//! from LDLᵀ inertia at the window edges, so the count per window is exact), and each
+//! window is solved by a block shift-invert Krylov method shifted to its middle
+//! (M-orthonormal basis with full reorthogonalisation, Rayleigh–Ritz on (K, M)) until as
+//! many Ritz pairs inside the window have converged (relative residual ≤ 1e-6) as the
+//! window holds. Windows are independent, so the basis stays small (≈ 3 × window) however
+//! many local deck modes lie below the cut-off — the single-shift solver of
+//! [`super::super::modal`] needs a basis of ≈ 2.5 × all modes and stalls on shell spans.
+
+use super::super::error::ViaductError;
+use super::super::modal::{dense_modes, Modes, DENSE_LIMIT};
+use super::super::sparse::SymCsc;
+use super::shifted::{Pencil, ShiftedFactor};
+use nalgebra::{DMatrix, DVector};
+use std::f64::consts::PI;
+
+/// Most eigenvalues solved per window.
+const WINDOW: usize = 40;
+/// Krylov block size.
+const BLOCK: usize = 8;
+/// Accepted relative residual ‖Kx − λMx‖ / ‖Kx‖ (as in [`super::super::modal`]).
+const TOLERANCE: f64 = 1e-6;
+
+/// Work counters of one solve (for reports and benchmarks).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SolveStats {
+    pub windows: usize,
+    pub factorisations: usize,
+    pub krylov_vectors: usize,
+}
+
+/// Every mode with frequency ≤ `f_cut` Hz, mass-normalised, sorted.
+pub fn modes_below(
+    k: &SymCsc,
+    m: &SymCsc,
+    f_cut: f64,
+) -> Result<(Modes, SolveStats), ViaductError> {
+    let n = k.n;
+    let lam_cut = (2.0 * PI * f_cut).powi(2);
+    let mut stats = SolveStats::default();
+    if n <= DENSE_LIMIT {
+        let all = dense_modes(k, m)?;
+        let keep = all
+            .omega
+            .iter()
+            .take_while(|w| **w * **w <= lam_cut)
+            .count();
+        return Ok((truncate(all, keep), stats));
+    }
+    let pencil = Pencil::new(k, m)?;
+    let count_at = |lam: f64, stats: &mut SolveStats| -> Result<usize, ViaductError> {
+        stats.factorisations += 1;
+        Ok(pencil.factor(lam)?.below)
+    };
+    let total = count_at(lam_cut, &mut stats)?;
+    // Windows (λa, λb, count): uniform in frequency (the density of plate modes is about
+    // uniform there), each split in two while it holds more than 1.5 × WINDOW.
+    let first = total.div_ceil(WINDOW).max(1);
+    let mut edges = vec![(0.0_f64, 0usize)];
+    for i in 1..first {
+        let lam = lam_cut * (i as f64 / first as f64).powi(2);
+        edges.push((lam, count_at(lam, &mut stats)?));
+    }
+    edges.push((lam_cut, total));
+    let mut todo: Vec<(f64, f64, usize, usize)> = edges
+        .windows(2)
+        .map(|e| (e[0].0, e[1].0, e[0].1, e[1].1))
+        .collect();
+    let mut windows = Vec::new();
+    while let Some((a, b, na, nb)) = todo.pop() {
+        if nb == na {
+            continue;
+        }
+        if 2 * (nb - na) <= 3 * WINDOW {
+            windows.push((a, b, nb - na));
+            continue;
+        }
+        let mid = (0.5 * (a.sqrt() + b.sqrt())).powi(2);
+        let nm = count_at(mid, &mut stats)?;
+        todo.push((mid, b, nm, nb));
+        todo.push((a, mid, na, nm));
+    }
+    windows.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut omega = Vec::with_capacity(total);
+    let mut shapes = Vec::with_capacity(total * n);
+    let mut residuals = Vec::with_capacity(total);
+    for &(a, b, count) in &windows {
+        let sigma = (0.5 * (a.sqrt() + b.sqrt())).powi(2);
+        stats.factorisations += 1;
+        let factor = pencil.factor(sigma)?;
+        let found = solve_window(k, m, &factor, (a, b), count, &mut stats)?;
+        for (w, x, r) in found {
+            omega.push(w);
+            shapes.extend_from_slice(&x);
+            residuals.push(r);
+        }
+    }
+    stats.windows = windows.len();
+    Ok((
+        Modes {
+            n,
+            omega,
+            shapes,
+            residuals,
+        },
+        stats,
+    ))
+}
+
+fn truncate(all: Modes, keep: usize) -> Modes {
+    Modes {
+        n: all.n,
+        omega: all.omega[..keep].to_vec(),
+        shapes: all.shapes[..keep * all.n].to_vec(),
+        residuals: all.residuals[..keep].to_vec(),
+    }
+}
+
+/// The `count` eigenpairs in (a, b]: (ω, mass-normalised shape, residual), sorted.
+fn solve_window(
+    k: &SymCsc,
+    m: &SymCsc,
+    factor: &ShiftedFactor,
+    (a, b): (f64, f64),
+    count: usize,
+    stats: &mut SolveStats,
+) -> Result<Vec<(f64, Vec<f64>, f64)>, ViaductError> {
+    let n = k.n;
+    let cap = (6 * count + 16 * BLOCK).max(400).min(n);
+    let mut basis = Basis::new(n, cap);
+    let mut w = start_block(n, BLOCK, (a.to_bits() ^ b.to_bits()) as u64);
+    let mut next_check = (2 * count + BLOCK).min(cap);
+    loop {
+        basis.append(k, m, &mut w);
+        stats.krylov_vectors = stats.krylov_vectors.max(basis.dim);
+        // Next block: (K − σM)⁻¹ M × last block.
+        let (s, c) = basis.last;
+        let mut next = basis.mq.columns(s, c).into_owned();
+        factor.solve_many_in_place(next.as_mut_slice(), c);
+        let full = basis.dim >= cap || basis.stalled;
+        if basis.dim >= next_check || full {
+            next_check = basis.dim + BLOCK.max(basis.dim / 5);
+            if let Some(found) = basis.ritz_in((a, b), count) {
+                return Ok(found);
+            }
+            if full {
+                return Err(ViaductError::EigenNotConverged {
+                    requested: count,
+                    converged: 0,
+                    tolerance: TOLERANCE,
+                });
+            }
+        }
+        w = next;
+    }
+}
+
+/// Deterministic pseudo-random start vectors (splitmix64).
+fn start_block(n: usize, b: usize, seed: u64) -> DMatrix<f64> {
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15 ^ seed;
+    DMatrix::from_fn(n, b, |_, _| {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    })
+}
+
+/// M-orthonormal basis with its K and M images and the projected stiffness.
+struct Basis {
+    q: DMatrix<f64>,
+    mq: DMatrix<f64>,
+    kq: DMatrix<f64>,
+    /// Projected stiffness Qᵀ K Q.
+    kr: DMatrix<f64>,
+    dim: usize,
+    last: (usize, usize),
+    stalled: bool,
+}
+
+impl Basis {
+    fn new(n: usize, cap: usize) -> Self {
+        Self {
+            q: DMatrix::zeros(n, cap),
+            mq: DMatrix::zeros(n, cap),
+            kq: DMatrix::zeros(n, cap),
+            kr: DMatrix::zeros(cap, cap),
+            dim: 0,
+            last: (0, 0),
+            stalled: false,
+        }
+    }
+
+    /// M-orthogonalise `w` against the basis (block Gram–Schmidt twice, then within the
+    /// block with deflation) and append it, extending Qᵀ K Q.
+    fn append(&mut self, k: &SymCsc, m: &SymCsc, w: &mut DMatrix<f64>) {
+        let n = w.nrows();
+        let start = self.dim;
+        let mut mv = DVector::zeros(n);
+        let norms0: Vec<f64> = (0..w.ncols())
+            .map(|j| {
+                m.mul_vec(w.column(j).as_slice(), mv.as_mut_slice());
+                w.column(j).dot(&mv).max(0.0).sqrt()
+            })
+            .collect();
+        for _ in 0..2 {
+            if self.dim > 0 {
+                let d = self.dim;
+                let c = gemm_tn(&self.mq.as_slice()[..n * d], w.as_slice(), n);
+                gemm_sub(
+                    w.as_mut_slice(),
+                    &self.q.as_slice()[..n * d],
+                    c.as_slice(),
+                    n,
+                );
+            }
+        }
+        for (j, &norm0) in norms0.iter().enumerate() {
+            if self.dim >= self.q.ncols() {
+                break;
+            }
+            let mut v = w.column(j).into_owned();
+            for _ in 0..2 {
+                for i in start..self.dim {
+                    let c = self.mq.column(i).dot(&v);
+                    v.axpy(-c, &self.q.column(i), 1.0);
+                }
+            }
+            m.mul_vec(v.as_slice(), mv.as_mut_slice());
+            let norm = v.dot(&mv).max(0.0).sqrt();
+            if norm0 == 0.0 || norm.is_nan() || norm <= 1e-10 * norm0 {
+                continue;
+            }
+            let d = self.dim;
+            self.q.set_column(d, &(&v / norm));
+            self.mq.set_column(d, &(&mv / norm));
+            let mut kv = DVector::zeros(n);
+            k.mul_vec(self.q.column(d).as_slice(), kv.as_mut_slice());
+            self.kq.set_column(d, &kv);
+            self.dim += 1;
+        }
+        self.stalled = self.dim == start;
+        self.last = (start, self.dim - start);
+        let e = self.dim;
+        if e > start {
+            let block = gemm_tn(
+                &self.q.as_slice()[..n * e],
+                &self.kq.as_slice()[n * start..n * e],
+                n,
+            );
+            for c in 0..(e - start) {
+                for r in 0..e {
+                    self.kr[(r, start + c)] = block[(r, c)];
+                    self.kr[(start + c, r)] = block[(r, c)];
+                }
+            }
+        }
+    }
+
+    /// Rayleigh–Ritz: `Some` when exactly `count` converged pairs lie in (a, b].
+    fn ritz_in(&self, (a, b): (f64, f64), count: usize) -> Option<Vec<(f64, Vec<f64>, f64)>> {
+        let d = self.dim;
+        let n = self.q.nrows();
+        let kr = self.kr.view((0, 0), (d, d)).into_owned();
+        let eig = ((&kr + kr.transpose()) * 0.5).symmetric_eigen();
+        let mut inside: Vec<usize> = (0..d)
+            .filter(|&i| eig.eigenvalues[i] > a && eig.eigenvalues[i] <= b)
+            .collect();
+        if inside.len() < count {
+            return None;
+        }
+        inside.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+        let p = inside.len();
+        let y = DMatrix::from_fn(d, p, |r, c| eig.eigenvectors[(r, inside[c])]);
+        let kx = gemm_nn(&self.kq.as_slice()[..n * d], y.as_slice(), n, p);
+        let mx = gemm_nn(&self.mq.as_slice()[..n * d], y.as_slice(), n, p);
+        let good: Vec<(usize, f64, f64)> = inside
+            .iter()
+            .enumerate()
+            .map(|(c, &i)| {
+                let l = eig.eigenvalues[i];
+                let r = (kx.column(c) - mx.column(c) * l).norm()
+                    / kx.column(c).norm().max(f64::MIN_POSITIVE);
+                (c, l, r)
+            })
+            .filter(|g| g.2 <= TOLERANCE)
+            .collect();
+        if good.len() != count {
+            return None;
+        }
+        let x = gemm_nn(&self.q.as_slice()[..n * d], y.as_slice(), n, p);
+        // Q is M-orthonormal and y has unit length: x is mass-normalised.
+        Some(
+            good.into_iter()
+                .map(|(c, l, r)| (l.max(0.0).sqrt(), x.column(c).iter().copied().collect(), r))
+                .collect(),
+        )
+    }
+}
+
+/// aᵀ b for column-major a (n × p) and b (n × q).
+fn gemm_tn(a: &[f64], b: &[f64], n: usize) -> DMatrix<f64> {
+    let (p, q) = (a.len() / n, b.len() / n);
+    let mut c = DMatrix::zeros(p, q);
+    let ar = faer::MatRef::from_column_major_slice(a, n, p);
+    let br = faer::MatRef::from_column_major_slice(b, n, q);
+    let cm = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), p, q);
+    faer::linalg::matmul::matmul(
+        cm,
+        faer::Accum::Replace,
+        ar.transpose(),
+        br,
+        1.0,
+        faer::Par::Seq,
+    );
+    c
+}
+
+/// a y for column-major a (n × d) and y (d × q).
+fn gemm_nn(a: &[f64], y: &[f64], n: usize, q: usize) -> DMatrix<f64> {
+    let d = a.len() / n;
+    let mut c = DMatrix::zeros(n, q);
+    let ar = faer::MatRef::from_column_major_slice(a, n, d);
+    let yr = faer::MatRef::from_column_major_slice(y, d, q);
+    let cm = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), n, q);
+    faer::linalg::matmul::matmul(cm, faer::Accum::Replace, ar, yr, 1.0, faer::Par::Seq);
+    c
+}
+
+/// w −= a c.
+fn gemm_sub(w: &mut [f64], a: &[f64], c: &[f64], n: usize) {
+    let p = a.len() / n;
+    let q = w.len() / n;
+    let ar = faer::MatRef::from_column_major_slice(a, n, p);
+    let cr = faer::MatRef::from_column_major_slice(c, p, q);
+    let wm = faer::MatMut::from_column_major_slice_mut(w, n, q);
+    faer::linalg::matmul::matmul(wm, faer::Accum::Add, ar, cr, -1.0, faer::Par::Seq);
+}

@@ -1,0 +1,261 @@
+//! The substructured viaduct stepper (span-wise Craig–Bampton with residual flexibility)
+//! against the direct Newmark integration of the same model under a moving train of
+//! pole loads; convergence with the cut-off; the static correction; the reduction cache.
+
+use guideway::track::{Side, StraightAlignment};
+use guideway::viaduct::shell::BoxSection;
+use guideway::viaduct::substructure::cache::cache_stats;
+use guideway::viaduct::substructure::stepper::{SubstructureOptions, SubstructureStepper};
+use guideway::viaduct::*;
+use realfft::RealFftPlanner;
+use std::sync::Arc;
+
+const L: f64 = 24.768;
+const DT: f64 = 2e-4;
+const V: f64 = 120.0; // ≈ 430 km/h
+
+fn route(spans: usize) -> StraightAlignment {
+    StraightAlignment {
+        length: spans as f64 * L,
+        gauge: 2.24,
+    }
+}
+
+/// `n` poles per side at 0.258 m pitch, the front at `front`, 2.8 kN down and 0.2 kN
+/// lateral each (a short levitation train).
+fn poles(front: f64, n: usize) -> Vec<RailLoad> {
+    (0..n)
+        .flat_map(|k| {
+            [Side::Left, Side::Right].map(|side| RailLoad {
+                side,
+                s: front - 0.258 * k as f64,
+                fy: 200.0,
+                fz: -2800.0,
+            })
+        })
+        .collect()
+}
+
+/// Histories of probe uz and az, and rail uz under the first pole, for a train crossing.
+fn run(st: &mut dyn Stepper, probes: &[ProbeRows], spans: usize, n: usize) -> Vec<[Vec<f64>; 2]> {
+    let steps = ((spans as f64 * L + 0.258 * n as f64) / V / DT) as usize;
+    let mut out: Vec<[Vec<f64>; 2]> = probes.iter().map(|_| [Vec::new(), Vec::new()]).collect();
+    for k in 1..=steps {
+        let loads = poles(V * DT * k as f64, n);
+        // Two trials per step, as the coupled solver does.
+        st.trial(&loads).unwrap();
+        st.trial(&loads).unwrap();
+        st.commit();
+        for (p, o) in probes.iter().zip(out.iter_mut()) {
+            let s = st.probe(p);
+            o[0].push(s.disp[2]);
+            o[1].push(s.acc[2]);
+        }
+    }
+    out
+}
+
+fn peak(x: &[f64]) -> f64 {
+    x.iter().fold(0.0, |a, b| a.max(b.abs()))
+}
+
+/// Largest difference relative to the reference's peak.
+fn rel_err(a: &[f64], reference: &[f64]) -> f64 {
+    a.iter()
+        .zip(reference)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+        / peak(reference)
+}
+
+/// Brick-wall low-pass below `fc` Hz (FFT): the band a deck-acceleration check looks at.
+/// Both signals of a comparison go through the same filter.
+fn lowpass(x: &[f64], fc: f64) -> Vec<f64> {
+    let n = x.len();
+    let mut planner = RealFftPlanner::<f64>::new();
+    let fwd = planner.plan_fft_forward(n);
+    let inv = planner.plan_fft_inverse(n);
+    let mut input = x.to_vec();
+    let mut spec = fwd.make_output_vec();
+    fwd.process(&mut input, &mut spec).unwrap();
+    let df = 1.0 / (n as f64 * DT);
+    for (k, c) in spec.iter_mut().enumerate() {
+        if k as f64 * df > fc {
+            *c = Default::default();
+        }
+    }
+    let mut out = inv.make_output_vec();
+    inv.process(&mut spec, &mut out).unwrap();
+    out.iter().map(|v| v / n as f64).collect()
+}
+
+fn substructured(v: &Arc<Viaduct>, cutoff: f64, correction: bool) -> SubstructureStepper {
+    let mut o = SubstructureOptions::new(DT);
+    o.cutoff_hz = cutoff;
+    o.static_correction = correction;
+    SubstructureStepper::new(v.clone(), o).unwrap()
+}
+
+fn beam_viaduct(spans: usize) -> Arc<Viaduct> {
+    Arc::new(Viaduct::build(&ViaductSpec::sml(spans), &route(spans)).unwrap())
+}
+
+/// [girder 2 midspan, rail (left) at midspan of span 2].
+fn beam_probes(v: &Viaduct) -> Vec<ProbeRows> {
+    vec![
+        v.probe_rows(&Probe::GirderMid { span: 2 }).unwrap(),
+        v.probe_rows(&Probe::Rail {
+            side: Side::Left,
+            s: 1.5 * L + 0.1,
+        })
+        .unwrap(),
+    ]
+}
+
+#[test]
+fn beam_viaduct_matches_direct() {
+    // Three SML spans (beam girder, rail units on brackets, elastic bearings, 10 m piers)
+    // under 40 pole pairs at 430 km/h: the interface is the bearings and piers.
+    let v = beam_viaduct(3);
+    let probes = beam_probes(&v);
+    let mut d = DirectNewmark::new(v.clone(), StepOptions::new(DT)).unwrap();
+    let reference = run(&mut d, &probes, 3, 40);
+    let mut s = substructured(&v, 1500.0, true);
+    // The three spans are identical: one reduction serves them all.
+    let reds = s.reductions();
+    assert_eq!(reds.len(), 1, "one reduction for three identical spans");
+    assert_eq!(reds[0].1, vec![0, 1, 2]);
+    let out = run(&mut s, &probes, 3, 40);
+    let (eu, er) = (
+        rel_err(&out[0][0], &reference[0][0]),
+        rel_err(&out[1][0], &reference[1][0]),
+    );
+    let ea = rel_err(
+        &lowpass(&out[0][1], 1000.0),
+        &lowpass(&reference[0][1], 1000.0),
+    );
+    let ea_raw = rel_err(&out[0][1], &reference[0][1]);
+    eprintln!("beam: modes {} interface {}; uz {eu:.2e} rail {er:.2e} az<1kHz {ea:.2e} (raw {ea_raw:.2e}); peaks uz {:.4e} az {:.3}",
+        reds[0].0.stats.modes, s.interface_len(), peak(&reference[0][0]), peak(&reference[0][1]));
+    assert!(peak(&reference[0][0]) > 1e-3, "the span deflects");
+    assert!(
+        eu < 1e-3,
+        "girder uz history within 0.1 % of the direct peak: {eu:e}"
+    );
+    assert!(er < 1e-2, "rail uz history within 1 %: {er:e}");
+    assert!(ea < 0.05, "girder az below 1 kHz within 5 %: {ea:e}");
+}
+
+#[test]
+fn cutoff_convergence_and_static_correction() {
+    let v = beam_viaduct(2);
+    let probes = beam_probes(&v);
+    let mut d = DirectNewmark::new(v.clone(), StepOptions::new(DT)).unwrap();
+    let reference = run(&mut d, &probes, 2, 20);
+    let mut rail_err = Vec::new();
+    let mut acc_err = Vec::new();
+    for cutoff in [300.0, 1000.0, 1500.0] {
+        let out = run(&mut substructured(&v, cutoff, true), &probes, 2, 20);
+        rail_err.push(rel_err(&out[1][0], &reference[1][0]));
+        acc_err.push(rel_err(
+            &lowpass(&out[0][1], 1000.0),
+            &lowpass(&reference[0][1], 1000.0),
+        ));
+    }
+    let bare = run(&mut substructured(&v, 300.0, false), &probes, 2, 20);
+    let bare_err = rel_err(&bare[1][0], &reference[1][0]);
+    eprintln!("rail uz errors {rail_err:?}, az<1kHz errors {acc_err:?}, 300 Hz without correction {bare_err:e}");
+    assert!(
+        acc_err.windows(2).all(|w| w[1] < w[0]),
+        "acceleration converges with the cut-off: {acc_err:?}"
+    );
+    assert!(
+        rail_err[2] < rail_err[0],
+        "rail displacement converges: {rail_err:?}"
+    );
+    assert!(
+        bare_err > 1.5 * rail_err[0],
+        "the static correction matters: {bare_err:e} vs {:e}",
+        rail_err[0]
+    );
+}
+
+fn coarse_shell(spans: usize) -> Arc<Viaduct> {
+    let mut spec = ViaductSpec::sml(spans);
+    spec.girder = GirderSpec::Shell(BoxSection {
+        element_size: 0.7,
+        elements_per_pitch: 1,
+        ..BoxSection::sml()
+    });
+    Arc::new(Viaduct::build(&spec, &route(spans)).unwrap())
+}
+
+#[test]
+fn shell_span_matches_direct() {
+    // One coarse SML shell span on elastic bearings and piers: girder (bottom slab) and
+    // deck (top slab between the rails, and next to a bracket) against the direct run.
+    let v = coarse_shell(1);
+    let probes = vec![
+        v.probe_rows(&Probe::GirderMid { span: 1 }).unwrap(),
+        v.probe_rows(&Probe::Deck {
+            span: 1,
+            x: L / 2.0,
+            lateral: 0.0,
+        })
+        .unwrap(),
+        v.probe_rows(&Probe::Deck {
+            span: 1,
+            x: 12.771,
+            lateral: 1.12,
+        })
+        .unwrap(),
+    ];
+    let mut d = DirectNewmark::new(v.clone(), StepOptions::new(DT)).unwrap();
+    let reference = run(&mut d, &probes, 1, 40);
+    let mut s = substructured(&v, 1500.0, true);
+    let out = run(&mut s, &probes, 1, 40);
+    // Below 1 kHz: 5 % at midspan; 12 % next to the bracket, where the quasi-static
+    // correction (backward-differenced) stands in for the deck modes just above 1.5 kHz.
+    for (k, (name, tol)) in [
+        ("girder mid", 0.05),
+        ("deck mid", 0.05),
+        ("deck at bracket", 0.12),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let eu = rel_err(&out[k][0], &reference[k][0]);
+        let ea = rel_err(
+            &lowpass(&out[k][1], 1000.0),
+            &lowpass(&reference[k][1], 1000.0),
+        );
+        eprintln!(
+            "shell {name}: uz {eu:.2e}, az<1kHz {ea:.2e}; peaks uz {:.4e} az {:.3} (<1kHz {:.3})",
+            peak(&reference[k][0]),
+            peak(&reference[k][1]),
+            peak(&lowpass(&reference[k][1], 1000.0))
+        );
+        assert!(eu < 1e-3, "{name}: uz within 0.1 %: {eu:e}");
+        assert!(ea < *tol, "{name}: az below 1 kHz within {tol}: {ea:e}");
+    }
+}
+
+#[test]
+fn rebuilt_viaduct_reuses_the_cached_reduction() {
+    let a = beam_viaduct(2);
+    let sa = substructured(&a, 700.0, true);
+    let (h0, _, _) = cache_stats();
+    let b = beam_viaduct(2);
+    let sb = substructured(&b, 700.0, true);
+    let (h1, _, _) = cache_stats();
+    assert!(
+        Arc::ptr_eq(&sa.reductions()[0].0, &sb.reductions()[0].0),
+        "same reduction object"
+    );
+    assert!(
+        h1 >= h0 + 2,
+        "both spans of the rebuilt viaduct hit the cache: {h0} -> {h1}"
+    );
+    // A different cut-off is a different reduction.
+    let sc = substructured(&b, 600.0, true);
+    assert!(!Arc::ptr_eq(&sa.reductions()[0].0, &sc.reductions()[0].0));
+}
