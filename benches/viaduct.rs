@@ -1,6 +1,8 @@
 //! Viaduct benchmarks: assembly + first 100 modes of a 17-span SML viaduct (rails on
 //! brackets, elastic bearings, piers), and one coupled-style time step (trial, rail states
-//! under every pole, commit) with 1,000 moving pole forces on the modal path.
+//! under every pole, commit) with 1,000 moving pole forces on the modal path; the shell
+//! span build and direct step; the substructured shell viaduct (reduce one span, one
+//! step with 1202 poles on 5 spans).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use guideway::track::{Side, StraightAlignment};
@@ -141,11 +143,77 @@ fn shell_span(c: &mut Criterion) {
     g.finish();
 }
 
+/// The substructured shell viaduct: building and reducing one SML shell span (fine mesh,
+/// 1.5 kHz cut-off; the cache is cleared before each sample so the reduction is really
+/// computed), and one coupled-style step (trial twice, rail states, commit) with 1202
+/// poles on 5 shell spans (one shared reduction).
+fn substructure(c: &mut Criterion) {
+    use guideway::viaduct::substructure::cache::clear_cache;
+    use guideway::viaduct::substructure::stepper::{SubstructureOptions, SubstructureStepper};
+    let shell = GirderSpec::Shell(guideway::viaduct::shell::BoxSection::sml());
+    let mut one = ViaductSpec::sml(1);
+    one.girder = shell;
+    let r1 = StraightAlignment {
+        length: 24.768,
+        gauge: 2.24,
+    };
+    let mut g = c.benchmark_group("viaduct_substructure");
+    g.sample_size(10);
+    g.measurement_time(std::time::Duration::from_secs(60));
+    g.bench_function("build_and_reduce_sml_shell_span", |b| {
+        b.iter(|| {
+            clear_cache();
+            let v = Arc::new(Viaduct::build(black_box(&one), &r1).unwrap());
+            SubstructureStepper::new(v, SubstructureOptions::new(2e-4)).unwrap()
+        })
+    });
+    let mut five = ViaductSpec::sml(5);
+    five.girder = shell;
+    let r5 = StraightAlignment {
+        length: 5.0 * 24.768,
+        gauge: 2.24,
+    };
+    let v = Arc::new(Viaduct::build(&five, &r5).unwrap());
+    let mut st = SubstructureStepper::new(v, SubstructureOptions::new(2e-4)).unwrap();
+    // 601 poles per side (the 1202 of 5 SML cars), 0.2 m apart so that all stay on the spans.
+    let mut loads: Vec<RailLoad> = (0..601)
+        .flat_map(|k| {
+            [Side::Left, Side::Right].map(|side| RailLoad {
+                side,
+                s: 123.0 - 0.2 * k as f64,
+                fy: 50.0,
+                fz: -2809.7,
+            })
+        })
+        .collect();
+    let mut points: Vec<(Side, f64)> = loads.iter().map(|l| (l.side, l.s)).collect();
+    let mut states = Vec::with_capacity(loads.len());
+    g.measurement_time(std::time::Duration::from_secs(10));
+    g.sample_size(20);
+    g.bench_function("substructure_step_1202_poles_5_shell_spans", |b| {
+        b.iter(|| {
+            // 430 km/h × 2e-4 s, kept on the spans.
+            for (l, p) in loads.iter_mut().zip(points.iter_mut()) {
+                l.s = (l.s + 0.024 - 1.0).rem_euclid(122.0) + 1.0;
+                p.1 = l.s;
+            }
+            st.trial(&loads).unwrap();
+            st.rail_states(&points, &mut states);
+            st.trial(&loads).unwrap();
+            st.rail_states(&points, &mut states);
+            st.commit();
+            black_box(&states);
+        })
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     assembly_and_modes,
     modal_step,
     direct_step,
-    shell_span
+    shell_span,
+    substructure
 );
 criterion_main!(benches);

@@ -46,7 +46,10 @@
 //! [y, z] displacement and velocity under the poles), `commit()`, `set_static(&loads)`,
 //! `probe(&ProbeRows) -> ProbeState` (disp/vel/acc, 6 components). Implementations:
 //! [`newmark_direct::DirectNewmark`] (full sparse system, K_eff factored once) and
-//! [`modal_stepper::ModalStepper`] (modes to a cut-off + optional static correction).
+//! [`modal_stepper::ModalStepper`] (modes to a cut-off + optional static correction) and
+//! [`substructure::SubstructureStepper`] (span-wise Craig–Bampton with residual
+//! flexibility at the rail DOFs; reductions cached process-wide — the fast path for shell
+//! girders, see [`substructure`]).
 //! Both are Newmark average acceleration. Loads are [`RailLoad`] `{ side, s, fy, fz }` in
 //! the track frame on the rail; a load off the modelled spans meets a rigid rail.
 //!
@@ -94,4 +97,5 @@ pub use spec::{
 };
 pub use stepper::{StepOptions, Stepper};
 pub use structure::{Viaduct, ViaductSummary};
+pub use substructure::{SubstructureOptions, SubstructureStepper};
 pub use timoshenko::MassKind;

@@ -418,8 +418,9 @@ impl SubstructureStepper {
         let xm_b: DVector<f64> =
             DVector::from_fn(u.len(), |i, _| nm.a0 * u[i] + nm.a2 * v[i] + a[i]);
         let xc_b: DVector<f64> = DVector::from_fn(u.len(), |i, _| nm.a1 * u[i] + v[i]);
-        let mut hb = &self.m_bb * &xm_b + &self.c_bb * &xc_b;
-        let mut rhs = hb.clone();
+        // h_b − Σ Gᵀ D⁻¹ h_q, with h_b = M_bb x_m + C_bb x_c + Σ M_bq (x_m + α x_c).
+        let mut rhs = &self.m_bb * &xm_b + &self.c_bb * &xc_b;
+        let mut dhs = vec![DVector::zeros(0); self.committed.len()];
         for s in 0..self.committed.len() {
             let g = &self.groups[self.span_group[s]];
             let r = &g.red;
@@ -440,13 +441,19 @@ impl SubstructureStepper {
             let dh = DVector::from_fn(hq.len(), |j, _| g.dinv[j] * hq[j]);
             let gd = r.m_qb.tr_mul(&dh) * gamma;
             for (x, &gx) in b.iter().enumerate() {
-                hb[gx] += back[x];
                 rhs[gx] += back[x] - gd[x];
             }
-            let p = &r.phi_r * dh;
-            self.p[s].copy_from_slice(p.as_slice());
+            dhs[s] = dh;
         }
-        let _ = hb;
+        for g in &self.groups {
+            let nm_ = g.red.phi_r.ncols();
+            let dm = DMatrix::from_fn(nm_, g.spans.len(), |j, c| dhs[g.spans[c]][j]);
+            let mut p = DMatrix::zeros(g.red.phi_r.nrows(), g.spans.len());
+            matmul(&mut p, &g.red.phi_r, &dm);
+            for (c, &s) in g.spans.iter().enumerate() {
+                self.p[s].copy_from_slice(p.column(c).as_slice());
+            }
+        }
         self.ub0 = self.schur.solve(&rhs).as_slice().to_vec();
     }
 
@@ -491,19 +498,33 @@ impl SubstructureStepper {
         }
     }
 
-    /// Interface motion and modal coordinates of span `s` for the committed state.
-    fn advance_modes(&mut self, s: usize) {
+    /// Modal forces Φ_rᵀ g of every span's trial rail forces, one product per group.
+    fn modal_forces(&self) -> Vec<DMatrix<f64>> {
+        self.groups
+            .iter()
+            .map(|g| {
+                let nr = g.red.phi_r.nrows();
+                let gm = DMatrix::from_fn(nr, g.spans.len(), |r, c| self.trial[g.spans[c]].g[r]);
+                let mut out = DMatrix::zeros(g.red.phi_r.ncols(), g.spans.len());
+                matmul_tn(&mut out, &g.red.phi_r, &gm);
+                out
+            })
+            .collect()
+    }
+
+    /// Advance the modal coordinates of span `s` (column `col` of its group's modal
+    /// forces `fq`) to the trial state.
+    fn advance_modes(&mut self, s: usize, fq: &DMatrix<f64>, col: usize) {
         let g = &self.groups[self.span_group[s]];
         let r = &g.red;
         let gamma = self.nm.a0 + self.nm.a1 * self.alpha;
         let b = &self.span_b[s];
         let ub = DVector::from_fn(b.len(), |x, _| self.ub_trial[0][b[x]]);
         let t = &mut self.trial[s];
-        let fq = r.phi_r.tr_mul(&DVector::from_column_slice(&t.g));
         let gu = &r.m_qb * ub * gamma;
         let c = &self.committed[s];
         for j in 0..t.q.len() {
-            let q1 = g.dinv[j] * (fq[j] + self.hq[s][j] - gu[j]);
+            let q1 = g.dinv[j] * (fq[(j, col)] + self.hq[s][j] - gu[j]);
             let (v1, a1) = self.nm.update(c.q[j], c.qd[j], c.qdd[j], q1);
             t.q[j] = q1;
             t.qd[j] = v1;
@@ -570,8 +591,15 @@ impl Stepper for SubstructureStepper {
     }
 
     fn commit(&mut self) {
+        let fq = self.modal_forces();
         for s in 0..self.trial.len() {
-            self.advance_modes(s);
+            let gi = self.span_group[s];
+            let col = self.groups[gi]
+                .spans
+                .iter()
+                .position(|&x| x == s)
+                .unwrap_or(0);
+            self.advance_modes(s, &fq[gi], col);
             let t = &mut self.trial[s];
             let k = &self.committed[s];
             t.g2.clone_from(&k.g1);
@@ -712,6 +740,22 @@ impl Stepper for SubstructureStepper {
         }
         st
     }
+}
+
+/// out = aᵀ b (faer, sequential).
+fn matmul_tn(out: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    let (m, k, n) = (a.nrows(), a.ncols(), b.ncols());
+    let ar = faer::MatRef::from_column_major_slice(a.as_slice(), m, k);
+    let br = faer::MatRef::from_column_major_slice(b.as_slice(), m, n);
+    let om = faer::MatMut::from_column_major_slice_mut(out.as_mut_slice(), k, n);
+    faer::linalg::matmul::matmul(
+        om,
+        faer::Accum::Replace,
+        ar.transpose(),
+        br,
+        1.0,
+        faer::Par::Seq,
+    );
 }
 
 /// out = a b (faer, sequential).
