@@ -259,3 +259,51 @@ fn rebuilt_viaduct_reuses_the_cached_reduction() {
     let sc = substructured(&b, 600.0, true);
     assert!(!Arc::ptr_eq(&sa.reductions()[0].0, &sc.reductions()[0].0));
 }
+
+#[test]
+fn identical_shell_spans_share_one_reduction() {
+    // Shell spans assemble with rounding residues that differ from span to span (an exact
+    // zero here, 1e-20 there): they must still be recognised as the same span.
+    let v = coarse_shell(3);
+    let s = substructured(&v, 300.0, true);
+    let reds = s.reductions();
+    assert_eq!(reds.len(), 1, "{:?}", reds.iter().map(|r| r.1.clone()).collect::<Vec<_>>());
+    assert_eq!(reds[0].1, vec![0, 1, 2]);
+}
+
+/// Timing of the SML shell viaduct (fine mesh, 5 spans): `cargo test --release --test
+/// viaduct_substructure -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn timing_fine_shell_five_spans() {
+    let mut spec = ViaductSpec::sml(5);
+    spec.girder = GirderSpec::Shell(BoxSection::sml());
+    let t = std::time::Instant::now();
+    let v = Arc::new(Viaduct::build(&spec, &route(5)).unwrap());
+    let tb = t.elapsed();
+    let t = std::time::Instant::now();
+    let mut s = substructured(&v, 1500.0, true);
+    let tr = t.elapsed();
+    for (r, spans) in s.reductions() {
+        eprintln!("reduction of spans {spans:?}: {:?}", r.stats);
+    }
+    let steps = 2000;
+    let t = std::time::Instant::now();
+    let points: Vec<(Side, f64)> = poles(123.0, 601).iter().map(|l| (l.side, l.s)).collect();
+    let mut states = Vec::new();
+    for k in 0..steps {
+        let loads = poles(123.0 - 0.0 * k as f64, 601)
+            .into_iter()
+            .map(|mut l| {
+                l.s = (l.s - 1.0 + 0.024 * k as f64).rem_euclid(122.0) + 1.0;
+                l
+            })
+            .collect::<Vec<_>>();
+        s.trial(&loads).unwrap();
+        s.rail_states(&points, &mut states);
+        s.trial(&loads).unwrap();
+        s.commit();
+    }
+    let ts = t.elapsed() / steps;
+    eprintln!("build {tb:?}, reduce {tr:?}, interface {}, step {ts:?}", s.interface_len());
+}

@@ -65,36 +65,62 @@ impl SpanMatrices {
     }
 
     /// Same span up to rounding (spans that differ by a rigid motion assemble to the same
-    /// matrices in their node frames, to a few ulps).
+    /// matrices in their node frames, to a few ulps; an entry that is an exact zero in one
+    /// span may be a rounding residue in another, so patterns may differ).
     pub fn same_as(&self, o: &SpanMatrices) -> bool {
-        let close = |a: &[f64], b: &[f64]| {
-            let big = a.iter().fold(0.0_f64, |x, v| x.max(v.abs()));
-            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 * big)
+        let close = |a: &[f64], b: &[f64], tol: f64| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol)
         };
+        let big = |a: &[f64]| a.iter().fold(0.0_f64, |x, v| x.max(v.abs()));
+        let (tk, tm) = (1e-9 * big(&self.k_ii.vals), 1e-9 * big(&self.m_ii.vals));
         self.rail == o.rail
-            && self.k_ii.col_ptr == o.k_ii.col_ptr
-            && self.k_ii.rows == o.k_ii.rows
-            && self.m_ii.col_ptr == o.m_ii.col_ptr
-            && self.m_ii.rows == o.m_ii.rows
             && self.k_ib.shape() == o.k_ib.shape()
-            && close(&self.k_ii.vals, &o.k_ii.vals)
-            && close(&self.m_ii.vals, &o.m_ii.vals)
-            && close(self.k_ib.as_slice(), o.k_ib.as_slice())
-            && close(self.m_ib.as_slice(), o.m_ib.as_slice())
+            && sparse_close(&self.k_ii, &o.k_ii, tk)
+            && sparse_close(&self.m_ii, &o.m_ii, tm)
+            && close(self.k_ib.as_slice(), o.k_ib.as_slice(), tk)
+            && close(self.m_ib.as_slice(), o.m_ib.as_slice(), tm)
     }
 
-    /// A hash of the sparsity structure and sizes (the cache's first-level key).
+    /// The cache's first-level key: sizes and rail DOFs (not the sparsity pattern, which
+    /// rounding residues can change).
     pub fn structure_hash(&self) -> u64 {
         use std::hash::{Hash, Hasher};
         let mut h = std::collections::hash_map::DefaultHasher::new();
         self.k_ii.n.hash(&mut h);
-        self.k_ii.col_ptr.hash(&mut h);
-        self.k_ii.rows.hash(&mut h);
-        self.m_ii.rows.hash(&mut h);
         self.k_ib.shape().hash(&mut h);
         self.rail.hash(&mut h);
         h.finish()
     }
+}
+
+/// Entry-wise |a − b| ≤ tol, an entry missing from one pattern counting as zero.
+fn sparse_close(a: &SymCsc, b: &SymCsc, tol: f64) -> bool {
+    if a.n != b.n {
+        return false;
+    }
+    (0..a.n).all(|c| {
+        let (mut i, mut j) = (a.col_ptr[c], b.col_ptr[c]);
+        let (ie, je) = (a.col_ptr[c + 1], b.col_ptr[c + 1]);
+        while i < ie || j < je {
+            let ra = if i < ie { a.rows[i] } else { usize::MAX };
+            let rb = if j < je { b.rows[j] } else { usize::MAX };
+            let d = if ra == rb {
+                i += 1;
+                j += 1;
+                a.vals[i - 1] - b.vals[j - 1]
+            } else if ra < rb {
+                i += 1;
+                a.vals[i - 1]
+            } else {
+                j += 1;
+                b.vals[j - 1]
+            };
+            if d.abs() > tol {
+                return false;
+            }
+        }
+        true
+    })
 }
 
 /// Timings and sizes of one reduction.
