@@ -267,7 +267,12 @@ fn identical_shell_spans_share_one_reduction() {
     let v = coarse_shell(3);
     let s = substructured(&v, 300.0, true);
     let reds = s.reductions();
-    assert_eq!(reds.len(), 1, "{:?}", reds.iter().map(|r| r.1.clone()).collect::<Vec<_>>());
+    assert_eq!(
+        reds.len(),
+        1,
+        "{:?}",
+        reds.iter().map(|r| r.1.clone()).collect::<Vec<_>>()
+    );
     assert_eq!(reds[0].1, vec![0, 1, 2]);
 }
 
@@ -305,5 +310,8 @@ fn timing_fine_shell_five_spans() {
         s.commit();
     }
     let ts = t.elapsed() / steps;
-    eprintln!("build {tb:?}, reduce {tr:?}, interface {}, step {ts:?}", s.interface_len());
+    eprintln!(
+        "build {tb:?}, reduce {tr:?}, interface {}, step {ts:?}",
+        s.interface_len()
+    );
 }

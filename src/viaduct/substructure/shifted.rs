@@ -26,11 +26,16 @@ fn lower(a: &SymCsc) -> Result<SparseColMat<usize, f64>, ViaductError> {
         .map_err(|_| ViaductError::InvalidStep("sparse matrix creation failed".into()))
 }
 
-/// The pencil (K, M) of one substructure with its shared symbolic factorisation.
+/// The pencil (K, M) of one substructure with its shared symbolic factorisation and the
+/// values of K and M on the lower triangle of their union pattern (so a shift costs one
+/// pass over the values, no re-assembly).
 pub struct Pencil<'a> {
     pub k: &'a SymCsc,
     pub m: &'a SymCsc,
     symbolic: Arc<SymbolicCholesky<usize>>,
+    pattern: SparseColMat<usize, f64>,
+    k_vals: Vec<f64>,
+    m_vals: Vec<f64>,
 }
 
 /// LDLᵀ of K − σM.
@@ -46,7 +51,16 @@ pub struct ShiftedFactor {
 
 impl<'a> Pencil<'a> {
     pub fn new(k: &'a SymCsc, m: &'a SymCsc) -> Result<Self, ViaductError> {
+        // `combine` keeps every entry of either matrix (zero sums included), so the three
+        // share one pattern.
         let a = lower(&SymCsc::combine(&[(k, 1.0), (m, 1.0)]))?;
+        let kl = lower(&SymCsc::combine(&[(k, 1.0), (m, 0.0)]))?;
+        let ml = lower(&SymCsc::combine(&[(k, 0.0), (m, 1.0)]))?;
+        if kl.compute_nnz() != a.compute_nnz() || ml.compute_nnz() != a.compute_nnz() {
+            return Err(ViaductError::InvalidStep(
+                "inconsistent sparsity patterns of K and M".into(),
+            ));
+        }
         let symbolic = factorize_symbolic_cholesky(
             a.symbolic(),
             Side::Lower,
@@ -58,13 +72,27 @@ impl<'a> Pencil<'a> {
             k,
             m,
             symbolic: Arc::new(symbolic),
+            k_vals: kl.val().to_vec(),
+            m_vals: ml.val().to_vec(),
+            pattern: a,
         })
     }
 
     /// Factor K − σM. A zero pivot (σ an eigenvalue to rounding) is an error: shift again.
     pub fn factor(&self, sigma: f64) -> Result<ShiftedFactor, ViaductError> {
-        // `combine` keeps the union pattern of K and M, as in the symbolic analysis.
-        let shifted = lower(&SymCsc::combine(&[(self.k, 1.0), (self.m, -sigma)]))?;
+        let vals: Vec<f64> = self
+            .k_vals
+            .iter()
+            .zip(&self.m_vals)
+            .map(|(k, m)| k - sigma * m)
+            .collect();
+        let shifted = SparseColMat::new(
+            self.pattern
+                .symbolic()
+                .to_owned()
+                .map_err(|_| ViaductError::InvalidStep("sparse pattern copy failed".into()))?,
+            vals,
+        );
         let sym = &*self.symbolic;
         let mut values = vec![0.0; sym.len_val()];
         let mut buf =

@@ -195,16 +195,16 @@ impl Basis {
     }
 
     /// M-orthogonalise `w` against the basis (block Gram–Schmidt twice, then within the
-    /// block with deflation) and append it, extending Qᵀ K Q.
+    /// block with deflation) and append it, extending Qᵀ K Q. M and K are applied to whole
+    /// blocks (one pass over the matrix each); M w is carried through the within-block
+    /// step and recomputed where it cancels.
     fn append(&mut self, k: &SymCsc, m: &SymCsc, w: &mut DMatrix<f64>) {
         let n = w.nrows();
         let start = self.dim;
-        let mut mv = DVector::zeros(n);
+        let mut mw = DMatrix::zeros(n, w.ncols());
+        mul_block(m, w, &mut mw);
         let norms0: Vec<f64> = (0..w.ncols())
-            .map(|j| {
-                m.mul_vec(w.column(j).as_slice(), mv.as_mut_slice());
-                w.column(j).dot(&mv).max(0.0).sqrt()
-            })
+            .map(|j| w.column(j).dot(&mw.column(j)).max(0.0).sqrt())
             .collect();
         for _ in 0..2 {
             if self.dim > 0 {
@@ -218,29 +218,43 @@ impl Basis {
                 );
             }
         }
+        // M w afresh: the orthogonalised block is a small remainder of w, and carrying M w
+        // through the subtraction would lose its accuracy.
+        mul_block(m, w, &mut mw);
+        let mut mv = DVector::zeros(n);
         for (j, &norm0) in norms0.iter().enumerate() {
             if self.dim >= self.q.ncols() {
                 break;
             }
             let mut v = w.column(j).into_owned();
+            let mut mvj = mw.column(j).into_owned();
             for _ in 0..2 {
                 for i in start..self.dim {
                     let c = self.mq.column(i).dot(&v);
                     v.axpy(-c, &self.q.column(i), 1.0);
+                    mvj.axpy(-c, &self.mq.column(i), 1.0);
                 }
             }
-            m.mul_vec(v.as_slice(), mv.as_mut_slice());
-            let norm = v.dot(&mv).max(0.0).sqrt();
+            let mut norm = v.dot(&mvj).max(0.0).sqrt();
+            if norm < 1e-4 * norm0 {
+                // Heavy cancellation: recompute M v rather than trust the carried one.
+                m.mul_vec(v.as_slice(), mv.as_mut_slice());
+                mvj.copy_from(&mv);
+                norm = v.dot(&mvj).max(0.0).sqrt();
+            }
             if norm0 == 0.0 || norm.is_nan() || norm <= 1e-10 * norm0 {
                 continue;
             }
             let d = self.dim;
             self.q.set_column(d, &(&v / norm));
-            self.mq.set_column(d, &(&mv / norm));
-            let mut kv = DVector::zeros(n);
-            k.mul_vec(self.q.column(d).as_slice(), kv.as_mut_slice());
-            self.kq.set_column(d, &kv);
+            self.mq.set_column(d, &(&mvj / norm));
             self.dim += 1;
+        }
+        if self.dim > start {
+            let qn = self.q.columns(start, self.dim - start).into_owned();
+            let mut kn = DMatrix::zeros(n, qn.ncols());
+            mul_block(k, &qn, &mut kn);
+            self.kq.columns_mut(start, kn.ncols()).copy_from(&kn);
         }
         self.stalled = self.dim == start;
         self.last = (start, self.dim - start);
@@ -298,6 +312,30 @@ impl Basis {
                 .map(|(c, l, r)| (l.max(0.0).sqrt(), x.column(c).iter().copied().collect(), r))
                 .collect(),
         )
+    }
+}
+
+/// Y = A X for a block X (n × b): one pass over A's entries, the block's rows
+/// contiguous (X and Y transposed to row-major).
+fn mul_block(a: &SymCsc, x: &DMatrix<f64>, y: &mut DMatrix<f64>) {
+    let (n, b) = (x.nrows(), x.ncols());
+    let xt = x.transpose();
+    let xt = xt.as_slice();
+    let mut yt = vec![0.0; n * b];
+    for c in 0..n {
+        let xc = &xt[c * b..(c + 1) * b];
+        for p in a.col_ptr[c]..a.col_ptr[c + 1] {
+            let (r, v) = (a.rows[p], a.vals[p]);
+            let yr = &mut yt[r * b..(r + 1) * b];
+            for (yy, xx) in yr.iter_mut().zip(xc) {
+                *yy += v * xx;
+            }
+        }
+    }
+    for j in 0..b {
+        for r in 0..n {
+            y[(r, j)] = yt[r * b + j];
+        }
     }
 }
 
