@@ -296,6 +296,7 @@ fn timing_fine_shell_five_spans() {
     let t = std::time::Instant::now();
     let points: Vec<(Side, f64)> = poles(123.0, 601).iter().map(|l| (l.side, l.s)).collect();
     let mut states = Vec::new();
+    let mut split = (std::time::Duration::ZERO, std::time::Duration::ZERO);
     for k in 0..steps {
         let loads = poles(123.0 - 0.0 * k as f64, 601)
             .into_iter()
@@ -304,12 +305,21 @@ fn timing_fine_shell_five_spans() {
                 l
             })
             .collect::<Vec<_>>();
+        let t0 = std::time::Instant::now();
         s.trial(&loads).unwrap();
         s.rail_states(&points, &mut states);
         s.trial(&loads).unwrap();
+        let t1 = std::time::Instant::now();
         s.commit();
+        split.0 += t1 - t0;
+        split.1 += t1.elapsed();
     }
     let ts = t.elapsed() / steps;
+    eprintln!(
+        "two trials {:?}, commit {:?}",
+        split.0 / steps,
+        split.1 / steps
+    );
     eprintln!(
         "build {tb:?}, reduce {tr:?}, interface {}, step {ts:?}",
         s.interface_len()

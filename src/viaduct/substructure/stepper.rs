@@ -754,7 +754,7 @@ fn matmul_tn(out: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
         ar.transpose(),
         br,
         1.0,
-        faer::Par::Seq,
+        par(m * k),
     );
 }
 
@@ -764,5 +764,15 @@ fn matmul(out: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
     let ar = faer::MatRef::from_column_major_slice(a.as_slice(), m, k);
     let br = faer::MatRef::from_column_major_slice(b.as_slice(), k, n);
     let om = faer::MatMut::from_column_major_slice_mut(out.as_mut_slice(), m, n);
-    faer::linalg::matmul::matmul(om, faer::Accum::Replace, ar, br, 1.0, faer::Par::Seq);
+    faer::linalg::matmul::matmul(om, faer::Accum::Replace, ar, br, 1.0, par(m * k));
+}
+
+/// Two threads for the large per-step products (the rail-DOF flexibilities of a shell
+/// span are ~1e6 entries), one for small ones.
+fn par(entries: usize) -> faer::Par {
+    if entries >= 200_000 {
+        faer::Par::rayon(2)
+    } else {
+        faer::Par::Seq
+    }
 }
