@@ -12,7 +12,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 /// Reductions kept (oldest dropped first): a 17-span transition has a handful of
 /// distinct spans; a fine shell reduction is ≈ 100 MB.
-const CAPACITY: usize = 8;
+const CAPACITY: usize = 4;
 
 #[derive(Default)]
 struct Cache {

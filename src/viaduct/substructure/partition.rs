@@ -88,3 +88,53 @@ impl Partition {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::track::{Side, StraightAlignment};
+    use crate::viaduct::ViaductSpec;
+
+    #[test]
+    fn piers_and_bearing_ends_are_interface_rails_belong_to_their_span() {
+        let route = StraightAlignment {
+            length: 3.0 * 24.768,
+            gauge: 2.24,
+        };
+        let v = Viaduct::build(&ViaductSpec::sml(3), &route).unwrap();
+        let p = Partition::of(&v);
+        assert_eq!(p.spans.len(), 3);
+        let total: usize = p.spans.iter().map(Vec::len).sum::<usize>() + p.interface.len();
+        assert_eq!(total, v.n_dofs());
+        // Every pier DOF is interface.
+        for e in v
+            .elements
+            .iter()
+            .filter(|e| matches!(e.member, Member::Pier { .. }))
+        {
+            for (node, d) in e.dofs() {
+                for &(i, _) in v.dofs.expansion(node, d) {
+                    assert_eq!(p.owner[i], None);
+                }
+            }
+        }
+        // Bearing springs touch interface DOFs only.
+        for s in &v.springs {
+            for ((node, d), _) in s.elongation_row(&v.dofs) {
+                for &(i, _) in v.dofs.expansion(node, d) {
+                    assert_eq!(p.owner[i], None);
+                }
+            }
+        }
+        // A rail point at midspan of span 2 loads span 2's DOFs only.
+        let pt = v.locate(Side::Left, 1.5 * 24.768).unwrap();
+        let c = &v.rails[0].carriers[pt.carrier];
+        for k in 0..10 {
+            for &(i, _) in c.row(k) {
+                assert_eq!(p.owner[i], Some(1));
+            }
+        }
+        // Identical spans have identical interior sizes.
+        assert!(p.spans.iter().all(|s| s.len() == p.spans[0].len()));
+    }
+}

@@ -153,3 +153,38 @@ impl ShiftedFactor {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::track::StraightAlignment;
+    use crate::viaduct::{Viaduct, ViaductSpec};
+    use std::f64::consts::PI;
+
+    #[test]
+    fn inertia_is_the_sturm_count_and_solves_are_exact() {
+        let route = StraightAlignment {
+            length: 2.0 * 24.768,
+            gauge: 2.24,
+        };
+        let v = Viaduct::build(&ViaductSpec::sml(2), &route).unwrap();
+        let p = Pencil::new(&v.k, &v.m).unwrap();
+        for f in [3.0, 40.0, 455.0, 1300.0] {
+            let lam = (2.0 * PI * f).powi(2);
+            let fac = p.factor(lam).unwrap();
+            let sturm = crate::viaduct::sturm::eigenvalues_below(&v.k, &v.m, lam).unwrap();
+            assert_eq!(fac.below, sturm, "{f} Hz");
+            // (K − λM) x = b solved to rounding.
+            let n = v.n_dofs();
+            let b: Vec<f64> = (0..n).map(|i| ((i * 7919) % 13) as f64 - 6.0).collect();
+            let mut x = b.clone();
+            fac.solve_many_in_place(&mut x, 1);
+            let (mut kx, mut mx) = (vec![0.0; n], vec![0.0; n]);
+            v.k.mul_vec(&x, &mut kx);
+            v.m.mul_vec(&x, &mut mx);
+            let r: f64 = (0..n).map(|i| (kx[i] - lam * mx[i] - b[i]).powi(2)).sum();
+            let nb: f64 = b.iter().map(|v| v * v).sum();
+            assert!(r.sqrt() < 1e-6 * nb.sqrt(), "{f} Hz: residual {}", r.sqrt());
+        }
+    }
+}

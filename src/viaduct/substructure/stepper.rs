@@ -131,11 +131,14 @@ struct ProbeDof {
     resid: Vec<f64>,
 }
 
+/// A located pole: side index, carrier, and its (cy, cz) coefficients.
+type PoleShape = (usize, usize, [f64; 10], [f64; 10]);
+
 /// Pole shapes cached per step (positions repeat over the trials of a step).
 #[derive(Default)]
 struct PoleCache {
     key: Vec<(Side, u64)>,
-    shapes: Vec<Option<(usize, usize, [f64; 10], [f64; 10])>>,
+    shapes: Vec<Option<PoleShape>>,
 }
 
 impl PoleCache {

@@ -129,7 +129,7 @@ fn solve_window(
     let n = k.n;
     let cap = (6 * count + 16 * BLOCK).max(400).min(n);
     let mut basis = Basis::new(n, cap);
-    let mut w = start_block(n, BLOCK, (a.to_bits() ^ b.to_bits()) as u64);
+    let mut w = start_block(n, BLOCK, a.to_bits() ^ b.to_bits());
     let mut next_check = (2 * count + BLOCK).min(cap);
     loop {
         basis.append(k, m, &mut w);
@@ -376,4 +376,46 @@ fn gemm_sub(w: &mut [f64], a: &[f64], c: &[f64], n: usize) {
     let cr = faer::MatRef::from_column_major_slice(c, p, q);
     let wm = faer::MatMut::from_column_major_slice_mut(w, n, q);
     faer::linalg::matmul::matmul(wm, faer::Accum::Add, ar, cr, -1.0, faer::Par::Seq);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::track::StraightAlignment;
+    use crate::viaduct::{Viaduct, ViaductSpec};
+
+    #[test]
+    fn sliced_solve_matches_the_dense_eigensolver() {
+        // One SML span (beam girder, rail units, bearings, pier): every mode below 1 kHz
+        // from the windows against the dense Cholesky reduction of the same pencil.
+        let route = StraightAlignment {
+            length: 24.768,
+            gauge: 2.24,
+        };
+        let v = Viaduct::build(&ViaductSpec::sml(1), &route).unwrap();
+        assert!(v.n_dofs() > DENSE_LIMIT, "the sliced path is exercised");
+        let (modes, stats) = modes_below(&v.k, &v.m, 1000.0).unwrap();
+        let all = dense_modes(&v.k, &v.m).unwrap();
+        let expected = all
+            .omega
+            .iter()
+            .filter(|w| **w <= 2.0 * PI * 1000.0)
+            .count();
+        assert_eq!(modes.len(), expected, "{stats:?}");
+        assert!(stats.windows >= 2, "{stats:?}");
+        for (a, b) in modes.omega.iter().zip(&all.omega) {
+            assert!((a - b).abs() <= 1e-8 * b, "{a} vs {b}");
+        }
+        // Mass-normalised and mutually M-orthogonal.
+        let n = modes.n;
+        let mut mx = vec![0.0; n];
+        for i in [0, modes.len() / 2, modes.len() - 1] {
+            v.m.mul_vec(modes.shape(i), &mut mx);
+            for j in [0, modes.len() / 2, modes.len() - 1] {
+                let p: f64 = modes.shape(j).iter().zip(&mx).map(|(a, b)| a * b).sum();
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((p - want).abs() < 1e-6, "({i}, {j}): {p}");
+            }
+        }
+    }
 }
