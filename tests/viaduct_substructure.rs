@@ -211,8 +211,24 @@ fn shell_span_matches_direct() {
     ];
     let mut d = DirectNewmark::new(v.clone(), StepOptions::new(DT)).unwrap();
     let reference = run(&mut d, &probes, 1, 40);
+    let az_err = |out: &[[Vec<f64>; 2]], k: usize| {
+        rel_err(
+            &lowpass(&out[k][1], 1000.0),
+            &lowpass(&reference[k][1], 1000.0),
+        )
+    };
+    // The deck acceleration next to the bracket converges as the cut-off passes the
+    // driving lines (463 and 926 Hz).
+    let mut bracket = Vec::new();
+    for cutoff in [500.0, 1000.0] {
+        let out = run(&mut substructured(&v, cutoff, true), &probes, 1, 40);
+        bracket.push(az_err(&out, 2));
+    }
     let mut s = substructured(&v, 1500.0, true);
     let out = run(&mut s, &probes, 1, 40);
+    bracket.push(az_err(&out, 2));
+    eprintln!("shell: bracket az<1kHz error at 500/1000/1500 Hz: {bracket:?}");
+    assert!(bracket.windows(2).all(|w| w[1] < w[0]), "{bracket:?}");
     // Below 1 kHz: 5 % at midspan; 12 % next to the bracket, where the quasi-static
     // correction (backward-differenced) stands in for the deck modes just above 1.5 kHz.
     for (k, (name, tol)) in [
@@ -224,10 +240,7 @@ fn shell_span_matches_direct() {
     .enumerate()
     {
         let eu = rel_err(&out[k][0], &reference[k][0]);
-        let ea = rel_err(
-            &lowpass(&out[k][1], 1000.0),
-            &lowpass(&reference[k][1], 1000.0),
-        );
+        let ea = az_err(&out, k);
         eprintln!(
             "shell {name}: uz {eu:.2e}, az<1kHz {ea:.2e}; peaks uz {:.4e} az {:.3} (<1kHz {:.3})",
             peak(&reference[k][0]),
