@@ -36,21 +36,32 @@ fn poles(front: f64, n: usize) -> Vec<RailLoad> {
         .collect()
 }
 
-/// Histories of probe uz and az, and rail uz under the first pole, for a train crossing.
+/// Histories of probe uz and az for a train crossing, and last the rail uz and its rate
+/// under a pole in the middle of the train as the coupled solver reads them
+/// (`rail_states`, the trial path).
 fn run(st: &mut dyn Stepper, probes: &[ProbeRows], spans: usize, n: usize) -> Vec<[Vec<f64>; 2]> {
     let steps = ((spans as f64 * L + 0.258 * n as f64) / V / DT) as usize;
-    let mut out: Vec<[Vec<f64>; 2]> = probes.iter().map(|_| [Vec::new(), Vec::new()]).collect();
+    let mut out: Vec<[Vec<f64>; 2]> = (0..=probes.len())
+        .map(|_| [Vec::new(), Vec::new()])
+        .collect();
+    let mut states = Vec::new();
     for k in 1..=steps {
         let loads = poles(V * DT * k as f64, n);
+        let points: Vec<(Side, f64)> = loads.iter().map(|l| (l.side, l.s)).collect();
         // Two trials per step, as the coupled solver does.
         st.trial(&loads).unwrap();
+        st.rail_states(&points, &mut states);
         st.trial(&loads).unwrap();
+        st.rail_states(&points, &mut states);
         st.commit();
         for (p, o) in probes.iter().zip(out.iter_mut()) {
             let s = st.probe(p);
             o[0].push(s.disp[2]);
             o[1].push(s.acc[2]);
         }
+        let mid = &states[n]; // pole n / 2, left side
+        out[probes.len()][0].push(mid.disp[1]);
+        out[probes.len()][1].push(mid.vel[1]);
     }
     out
 }
@@ -134,6 +145,14 @@ fn beam_viaduct_matches_direct() {
         &lowpass(&reference[0][1], 1000.0),
     );
     let ea_raw = rel_err(&out[0][1], &reference[0][1]);
+    // What the coupled solver reads: rail motion under a pole (trial path).
+    let (ep, ev) = (
+        rel_err(&out[2][0], &reference[2][0]),
+        rel_err(&out[2][1], &reference[2][1]),
+    );
+    eprintln!("beam: rail under a pole: uz {ep:.2e}, rate {ev:.2e}");
+    assert!(ep < 1e-3, "rail uz under the pole within 0.1 %: {ep:e}");
+    assert!(ev < 0.05, "rail uz rate under the pole within 5 %: {ev:e}");
     eprintln!("beam: modes {} interface {}; uz {eu:.2e} rail {er:.2e} az<1kHz {ea:.2e} (raw {ea_raw:.2e}); peaks uz {:.4e} az {:.3}",
         reds[0].0.stats.modes, s.interface_len(), peak(&reference[0][0]), peak(&reference[0][1]));
     assert!(peak(&reference[0][0]) > 1e-3, "the span deflects");
@@ -228,6 +247,13 @@ fn shell_span_matches_direct() {
     let out = run(&mut s, &probes, 1, 40);
     bracket.push(az_err(&out, 2));
     eprintln!("shell: bracket az<1kHz error at 500/1000/1500 Hz: {bracket:?}");
+    let (ep, ev) = (
+        rel_err(&out[3][0], &reference[3][0]),
+        rel_err(&out[3][1], &reference[3][1]),
+    );
+    eprintln!("shell: rail under a pole: uz {ep:.2e}, rate {ev:.2e}");
+    assert!(ep < 1e-3, "rail uz under the pole within 0.1 %: {ep:e}");
+    assert!(ev < 0.05, "rail uz rate under the pole within 5 %: {ev:e}");
     assert!(bracket.windows(2).all(|w| w[1] < w[0]), "{bracket:?}");
     // Below 1 kHz: 5 % at midspan; 12 % next to the bracket, where the quasi-static
     // correction (backward-differenced) stands in for the deck modes just above 1.5 kHz.

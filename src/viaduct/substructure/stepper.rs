@@ -62,8 +62,15 @@ struct Group {
     spans: Vec<usize>,
     /// 1 / D per mode (D = Ω² + a1 (α + βΩ²) + a0).
     dinv: Vec<f64>,
-    /// [H; R] stacked, 2 n_r × n_r (R = 0 without static correction).
-    hr: DMatrix<f64>,
+    /// One-step dynamic flexibility H = Φ_r D⁻¹ Φ_rᵀ at the rail DOFs (n_r × n_r).
+    h: DMatrix<f64>,
+    /// The residual flexibility R in single precision (column-major n_r × n_r), `None`
+    /// without static correction. R g is quasi-static and enters no recursion (its rates
+    /// are differences of stored values), so its rounding (1e-7 of a ~1e-5 m local
+    /// deflection) stays far below the coupling tolerance; it halves the memory traffic
+    /// of the per-trial products. H, whose result feeds the Newmark velocity recursion,
+    /// stays in double precision.
+    r32: Option<Vec<f32>>,
     /// Z = Ψ_r − Φ_r D⁻¹ G (n_r × n_bl), G = (a0 + a1 α) M_qb.
     z: DMatrix<f64>,
 }
@@ -251,24 +258,22 @@ impl SubstructureStepper {
                 .iter()
                 .map(|w| 1.0 / (w * w + nm.a1 * (alpha + beta * w * w) + nm.a0))
                 .collect();
-            let nr = r.phi_r.nrows();
             let mut pd = r.phi_r.clone();
             for (j, d) in dinv.iter().enumerate() {
                 pd.column_mut(j).scale_mut(*d);
             }
             let h = &pd * r.phi_r.transpose();
-            let mut hr = DMatrix::zeros(2 * nr, nr);
-            hr.view_mut((0, 0), (nr, nr)).copy_from(&h);
-            if options.static_correction {
-                hr.view_mut((nr, 0), (nr, nr)).copy_from(&r.resid);
-            }
+            let r32 = options
+                .static_correction
+                .then(|| r.resid.iter().map(|&x| x as f32).collect());
             let z = &r.psi_r - &pd * (&r.m_qb * gamma);
             span_group[s] = groups.len();
             groups.push(Group {
                 red: r.clone(),
                 spans: vec![s],
                 dinv,
-                hr,
+                h,
+                r32,
                 z,
             });
         }
@@ -560,10 +565,26 @@ impl Stepper for SubstructureStepper {
         let h = self.nm.h;
         let mut outs: Vec<DMatrix<f64>> = Vec::with_capacity(self.groups.len());
         for g in &self.groups {
-            let nr = g.hr.ncols();
-            let gm = DMatrix::from_fn(nr, g.spans.len(), |r, c| self.trial[g.spans[c]].g[r]);
-            let mut out = DMatrix::zeros(2 * nr, g.spans.len());
-            matmul(&mut out, &g.hr, &gm);
+            let nr = g.h.ncols();
+            let k = g.spans.len();
+            let gm = DMatrix::from_fn(nr, k, |r, c| self.trial[g.spans[c]].g[r]);
+            let mut out = DMatrix::zeros(2 * nr, k);
+            let mut oh = DMatrix::zeros(nr, k);
+            matmul(&mut oh, &g.h, &gm);
+            out.view_mut((0, 0), (nr, k)).copy_from(&oh);
+            if let Some(r32) = &g.r32 {
+                let g32: Vec<f32> = gm.iter().map(|&x| x as f32).collect();
+                let mut o32 = vec![0.0_f32; nr * k];
+                let ar = faer::MatRef::from_column_major_slice(r32.as_slice(), nr, nr);
+                let br = faer::MatRef::from_column_major_slice(g32.as_slice(), nr, k);
+                let om = faer::MatMut::from_column_major_slice_mut(o32.as_mut_slice(), nr, k);
+                faer::linalg::matmul::matmul(om, faer::Accum::Replace, ar, br, 1.0, par(nr * nr));
+                for c in 0..k {
+                    for r in 0..nr {
+                        out[(nr + r, c)] = f64::from(o32[c * nr + r]);
+                    }
+                }
+            }
             let zt = g.z.tr_mul(&gm);
             for (c, &s) in g.spans.iter().enumerate() {
                 for (x, &gx) in self.span_b[s].iter().enumerate() {
@@ -583,7 +604,7 @@ impl Stepper for SubstructureStepper {
             self.ub_trial[2][j] = a1;
         }
         for (g, out) in self.groups.iter().zip(&outs) {
-            let nr = g.hr.ncols();
+            let nr = g.h.ncols();
             for (c, &s) in g.spans.iter().enumerate() {
                 let b = &self.span_b[s];
                 let ubl = DVector::from_fn(b.len(), |x, _| self.ub_trial[0][b[x]]);
