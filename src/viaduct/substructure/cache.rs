@@ -10,9 +10,10 @@ use super::reduction::{SpanMatrices, SpanReduction};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
-/// Reductions kept (oldest dropped first): a 17-span transition has a handful of
-/// distinct spans; a fine shell reduction is ≈ 100 MB.
-const CAPACITY: usize = 4;
+/// Memory the cached reductions may hold, bytes (oldest dropped first beyond it; the
+/// newest is always kept). A fine SML shell span reduction is ≈ 100 MB, a beam span's
+/// ≈ 5 MB: a 17-span beam transition keeps every distinct span, shell viaducts a few.
+const BUDGET: usize = 1 << 30;
 
 #[derive(Default)]
 struct Cache {
@@ -63,7 +64,7 @@ pub fn reduction(
     c.misses += 1;
     c.entries.entry(key).or_default().push(r.clone());
     c.order.push(r.clone());
-    if c.order.len() > CAPACITY {
+    while c.order.len() > 1 && c.order.iter().map(|r| r.bytes()).sum::<usize>() > BUDGET {
         let old = c.order.remove(0);
         for v in c.entries.values_mut() {
             v.retain(|x| !Arc::ptr_eq(x, &old));

@@ -142,8 +142,10 @@ pub struct SpanReduction {
     pub cutoff_hz: f64,
     /// Fixed-interface circular frequencies, rad/s.
     pub omega: Vec<f64>,
-    /// Fixed-interface modes, n_i × n_m (mass-normalised).
-    pub phi: DMatrix<f64>,
+    /// Fixed-interface modes, n_i × n_m (mass-normalised), in single precision: the full
+    /// shapes are read only for probes (outputs); everything that feeds the integration
+    /// (Φ_r, M_qb) is formed in double precision first.
+    pub phi: DMatrix<f32>,
     /// Constraint modes −K_ii⁻¹ K_ib, n_i × n_bl.
     pub psi: DMatrix<f64>,
     /// Φ and Ψ at the rail DOFs.
@@ -196,7 +198,7 @@ impl SpanReduction {
             + psi.transpose() * &matrices.m_ib
             + matrices.m_ib.transpose() * &psi;
         let m_hat = (&m_hat + m_hat.transpose()) * 0.5;
-        let m_qb = phi.transpose() * (m_psi + &matrices.m_ib);
+        let m_qb = phi.tr_mul(&(m_psi + &matrices.m_ib));
         let rail = &matrices.rail;
         let nr = rail.len();
         let phi_r = DMatrix::from_fn(nr, nm, |r, j| phi[(rail[r], j)]);
@@ -215,6 +217,7 @@ impl SpanReduction {
         let resid = DMatrix::from_fn(nr, nr, |r, c| {
             0.5 * (e[(rail[r], c)] + e[(rail[c], r)]) - kept[(r, c)]
         });
+        let phi = phi.map(|x| x as f32);
         let stats = ReductionStats {
             interior: n,
             boundary: nb,
@@ -241,6 +244,22 @@ impl SpanReduction {
         })
     }
 
+    /// Approximate memory held, bytes (the cache's budget).
+    pub fn bytes(&self) -> usize {
+        let dense = self.psi.len()
+            + self.phi_r.len()
+            + self.psi_r.len()
+            + self.resid.len()
+            + self.k_hat.len()
+            + self.m_hat.len()
+            + self.m_qb.len()
+            + self.matrices.k_ib.len()
+            + self.matrices.m_ib.len();
+        let sparse = self.matrices.k_ii.vals.len() + self.matrices.m_ii.vals.len();
+        // The K_ii factor: about ten times the entries of K_ii for shell spans.
+        4 * self.phi.len() + 8 * dense + 16 * sparse + 12 * 8 * self.matrices.k_ii.vals.len()
+    }
+
     /// The residual-flexibility row of interior DOF `li` against the rail DOFs (for
     /// probes off the rails): (K_ii⁻¹ e_li − Φ Ω⁻² Φ_liᵀ) at the rail DOFs.
     pub fn resid_row(&self, li: usize) -> Vec<f64> {
@@ -250,7 +269,7 @@ impl SpanReduction {
         self.factor.solve_in_place(&mut e);
         let nm = self.omega.len();
         let w: Vec<f64> = (0..nm)
-            .map(|j| self.phi[(li, j)] / (self.omega[j] * self.omega[j]))
+            .map(|j| f64::from(self.phi[(li, j)]) / (self.omega[j] * self.omega[j]))
             .collect();
         self.matrices
             .rail

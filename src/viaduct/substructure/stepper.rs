@@ -409,7 +409,7 @@ impl SubstructureStepper {
             .or_insert_with(|| {
                 let r = self.red(s);
                 Arc::new(ProbeDof {
-                    phi: r.phi.row(l).iter().copied().collect(),
+                    phi: r.phi.row(l).iter().map(|&x| f64::from(x)).collect(),
                     psi: r.psi.row(l).iter().copied().collect(),
                     resid: if self.options.static_correction {
                         r.resid_row(l)
