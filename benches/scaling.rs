@@ -1,7 +1,7 @@
 //! Scaling of the coupled solver (SML straight, flexible viaduct, dt = 2e-4 s): cost of a
 //! 0.05 s window vs the number of cars (1, 5, 10 on 5 spans) and vs the number of spans
-//! (5, 17, 34 with 5 cars), and the 17-span transition study (preset sml-transition,
-//! 5 cars, flexible) on a 0.1 s window, extrapolated to its 6.5 s simulated.
+//! (5, 17, 34 with 5 cars), and the whole 17-span transition study (preset
+//! sml-transition, 5 cars, flexible), timed once.
 //! Criterion reports the time per window; divide by the window length for the cost per
 //! simulated second. The model is built (and the viaduct factored) outside the timing.
 
@@ -65,21 +65,25 @@ fn vs_spans(c: &mut Criterion) {
     time_window(c, "scaling_spans", &cases, "0.05 s");
 }
 
-/// The transition study, timed once (its setup and steps are heavy: a criterion loop of
-/// it takes many minutes) and extrapolated to the 6.5 s simulated.
+/// The transition study as a user runs it (preset sml-transition: 5 cars, 17 flexible
+/// spans, irregularities, from the straight approach until the train has left, 6.6 s
+/// simulated), timed once: a criterion loop of it would take many minutes.
 fn transition(_c: &mut Criterion) {
-    let setup = "preset sml-transition\nset solver coupling=flexible\n\
-                 probe girder[8].mid.uz car[1].az\nset T start=250 m";
+    let mut s = Session::new();
     let t0 = std::time::Instant::now();
-    let mut s = prepared(setup);
+    s.run_script(
+        "preset sml-transition\nprobe girder[8].mid.uz car[2].az car[2].roll_abs",
+        "bench",
+        &mut |_| {},
+    )
+    .unwrap();
     let build = t0.elapsed().as_secs_f64();
     let t0 = std::time::Instant::now();
-    s.run_script("run for 0.1 s", "bench", &mut |_| {}).unwrap();
+    s.run_script("run", "bench", &mut |_| {}).unwrap();
     let w = t0.elapsed().as_secs_f64();
     println!(
-        "sml-transition (5 cars, 17 flexible spans): build {build:.2} s; {w:.3} s wall per \
-         0.1 s simulated → {:.0} s for the 6.5 s study",
-        w * 65.0
+        "sml-transition (5 cars, 17 flexible spans, 6.6 s simulated): model {build:.2} s; \
+         run (viaduct build, factorisation and stepping) {w:.1} s wall"
     );
 }
 
