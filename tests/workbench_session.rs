@@ -146,6 +146,35 @@ fn spectrum_finds_the_line_of_a_sine() {
 }
 
 #[test]
+fn spectrum_marks_the_driving_lines_and_given_frequencies() {
+    let mut s = Session::new();
+    let dir = std::env::temp_dir().join(format!("gw-psd-mark-{}", std::process::id()));
+    let p = dir.join("m.svg");
+    run(
+        &mut s,
+        &format!(
+            "preset sml\nsignal S sine freq=50 Hz amplitude=1 m/s^2 duration=2 s dt=0.2 ms\n\
+             spectrum S fmax=1000 Hz mark=[6.04 Hz, 12 Hz] to \"{}\"",
+            p.display()
+        ),
+    );
+    let svg = std::fs::read_to_string(&p).unwrap();
+    // 430 km/h over the 0.258 m pole pitch: 462.963 Hz and its second harmonic.
+    for label in [
+        "pole v/0.258 m = 462.963 Hz",
+        "2 × pole v/0.129 m = 925.926 Hz",
+        "mark = 6.04 Hz",
+        "mark = 12 Hz",
+    ] {
+        assert!(svg.contains(label), "no '{label}' in the plot");
+    }
+    let err = s
+        .run_script("spectrum S mark=6 m", "t.gw", &mut |_| {})
+        .unwrap_err();
+    assert!(err.message.contains("'mark' expects"), "{err}");
+}
+
+#[test]
 fn expect_fails_a_script_when_the_number_is_wrong() {
     let mut s = Session::new();
     run(

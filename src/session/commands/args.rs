@@ -116,6 +116,14 @@ pub fn number_of(v: &Spanned<Value>, dim: Dim, what: &str) -> Result<f64, Comman
     }
 }
 
+/// A number of dimension `dim` or a list of them (`mark=6 Hz`, `mark=[6 Hz, 12 Hz]`).
+pub fn numbers_of(v: &Spanned<Value>, dim: Dim, what: &str) -> Result<Vec<f64>, CommandError> {
+    match &v.node {
+        Value::List(items) => items.iter().map(|x| number_of(x, dim, what)).collect(),
+        _ => Ok(vec![number_of(v, dim, what)?]),
+    }
+}
+
 /// A value that must be a quoted path or a word.
 pub fn path_of(v: &Spanned<Value>) -> Result<String, CommandError> {
     match &v.node {

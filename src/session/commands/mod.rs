@@ -114,8 +114,8 @@ pub static CORE: &[CommandSpec] = &[
     },
     CommandSpec {
         name: "spectrum",
-        synopsis: "spectrum CHANNEL [to \"FILE.svg\"] [segment=N] [fmax=F] [top=N]",
-        help: "Power spectral density (Welch, Hann, 50 % overlap) of a channel: the top peaks are listed and the plot marks the driving frequencies v/L of the active train (pole pitch, magnet, bogie, vehicle).",
+        synopsis: "spectrum CHANNEL [to \"FILE.svg\"] [segment=N] [fmax=F] [top=N] [mark=F|[F, …]]",
+        help: "Power spectral density (Welch, Hann, 50 % overlap) of a channel: the top peaks are listed and the plot marks the driving frequencies v/L of the active train (pole pitch and its second harmonic, magnet, bogie, vehicle) and any frequencies given with mark= (e.g. the girder's first bending mode from 'modes V').",
         example: "spectrum S fmax=50 Hz",
         run: plotting::spectrum,
     },

@@ -140,7 +140,8 @@ pub fn plot(
     Ok(())
 }
 
-/// Driving frequencies v/L of the active train: pole pitch, magnet, bogie, vehicle.
+/// Driving frequencies v/L of the active train: pole pitch (and its second harmonic,
+/// which the flux-form magnets excite strongly), magnet, bogie, vehicle.
 pub fn driving_frequencies(s: &Session) -> Vec<(f64, String)> {
     let model = &s.state.model;
     let Some(train) = model.active(Kind::Train) else {
@@ -161,6 +162,7 @@ pub fn driving_frequencies(s: &Session) -> Vec<(f64, String)> {
     let magnet = 12.0 * pitch;
     [
         (pitch, "pole"),
+        (0.5 * pitch, "2 × pole"),
         (magnet, "magnet"),
         (2.0 * magnet, "bogie"),
         (length, "vehicle"),
@@ -176,7 +178,11 @@ pub fn spectrum(
     _line: &str,
     out: &mut Vec<OutLine>,
 ) -> Result<(), Fail> {
-    let args = Args::new(cmd, &["segment", "fmax", "top"])?;
+    let args = Args::new(cmd, &["segment", "fmax", "top", "mark"])?;
+    let marks = match args.pair("mark") {
+        Some(v) => super::args::numbers_of(v, Dim::FREQUENCY, "mark")?,
+        None => Vec::new(),
+    };
     let tw = time_words(&args.values)?;
     let [v] = tw.rest.as_slice() else {
         return Err(CommandError::at(args.end, "spectrum takes one channel")
@@ -230,6 +236,7 @@ pub fn spectrum(
         .collect();
     let vlines = driving_frequencies(s)
         .into_iter()
+        .chain(marks.iter().map(|&f| (f, "mark".to_string())))
         .filter(|(f, _)| *f <= fmax && *f >= sp.freq[1])
         .map(|(x, l)| VLine {
             x,
