@@ -13,6 +13,7 @@ use super::super::modal::{dense_modes, Modes, DENSE_LIMIT};
 use super::super::sparse::SymCsc;
 use super::shifted::{Pencil, ShiftedFactor};
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 use std::f64::consts::PI;
 
 /// Most eigenvalues solved per window.
@@ -21,6 +22,9 @@ const WINDOW: usize = 40;
 const BLOCK: usize = 8;
 /// Accepted relative residual ‖Kx − λMx‖ / ‖Kx‖ (as in [`super::super::modal`]).
 const TOLERANCE: f64 = 1e-6;
+
+/// (ω, mass-normalised shape, residual) of the modes found in one window.
+type WindowModes = Vec<(f64, Vec<f64>, f64)>;
 
 /// Work counters of one solve (for reports and benchmarks).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -85,11 +89,25 @@ pub fn modes_below(
     let mut omega = Vec::with_capacity(total);
     let mut shapes = Vec::with_capacity(total * n);
     let mut residuals = Vec::with_capacity(total);
-    for &(a, b, count) in &windows {
-        let sigma = (0.5 * (a.sqrt() + b.sqrt())).powi(2);
-        stats.factorisations += 1;
-        let factor = pencil.factor(sigma)?;
-        let found = solve_window(k, m, &factor, (a, b), count, &mut stats)?;
+    // The windows are independent (own shift, own start block): solved in parallel and
+    // collected in window order, so the modes do not depend on the thread count.
+    let solved: Vec<Result<(WindowModes, SolveStats), ViaductError>> = windows
+        .par_iter()
+        .map(|&(a, b, count)| {
+            let mut st = SolveStats {
+                factorisations: 1,
+                ..SolveStats::default()
+            };
+            let sigma = (0.5 * (a.sqrt() + b.sqrt())).powi(2);
+            let factor = pencil.factor(sigma)?;
+            let found = solve_window(k, m, &factor, (a, b), count, &mut st)?;
+            Ok((found, st))
+        })
+        .collect();
+    for r in solved {
+        let (found, st) = r?;
+        stats.factorisations += st.factorisations;
+        stats.krylov_vectors = stats.krylov_vectors.max(st.krylov_vectors);
         for (w, x, r) in found {
             omega.push(w);
             shapes.extend_from_slice(&x);
@@ -125,7 +143,7 @@ fn solve_window(
     (a, b): (f64, f64),
     count: usize,
     stats: &mut SolveStats,
-) -> Result<Vec<(f64, Vec<f64>, f64)>, ViaductError> {
+) -> Result<WindowModes, ViaductError> {
     let n = k.n;
     let cap = (6 * count + 16 * BLOCK).max(400).min(n);
     let mut basis = Basis::new(n, cap);
