@@ -60,6 +60,7 @@
 //! longitudinal springs at the fixed end; modal damping = Rayleigh + diagonal of the
 //! bearing dashpots.
 
+pub mod block_products;
 pub mod bracket;
 pub mod builder;
 pub mod central_difference;
@@ -68,6 +69,7 @@ pub mod dofs;
 pub mod error;
 pub mod frame_element;
 pub mod kernels;
+pub mod krylov_basis;
 pub mod modal;
 pub mod modal_stepper;
 pub mod newmark_direct;

@@ -9,11 +9,13 @@
 //! count (LDLᵀ inertia of K − λM just below the highest mode, [`super::sturm`]) proves that
 //! none was skipped; if one was, the Krylov space keeps growing.
 
+use super::block_products::gemm_nn;
 use super::error::ViaductError;
+use super::krylov_basis::Basis;
 use super::sparse::SymCsc;
 use super::structure::{side_index, Viaduct};
 use crate::track::Side;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use std::f64::consts::PI;
 
 /// Models up to this many DOFs are solved densely.
@@ -280,7 +282,7 @@ fn krylov_modes(
             }
         }
         // Next block: (K − σM)⁻¹ M × last block.
-        let last = basis.last_block();
+        let last = basis.last;
         let mut next = basis.mq.columns(last.0, last.1).into_owned();
         factor.solve_many_in_place(next.as_mut_slice(), last.1);
         w = next;
@@ -302,119 +304,7 @@ fn none_missing(k: &SymCsc, m: &SymCsc, modes: &Modes) -> Result<bool, ViaductEr
     }
 }
 
-/// M-orthonormal Krylov basis with its K and M images.
-struct Basis {
-    q: DMatrix<f64>,
-    mq: DMatrix<f64>,
-    kq: DMatrix<f64>,
-    kr: DMatrix<f64>,
-    dim: usize,
-    last: (usize, usize),
-    stalled: bool,
-}
-
 impl Basis {
-    fn new(n: usize, cap: usize) -> Self {
-        Self {
-            q: DMatrix::zeros(n, cap),
-            mq: DMatrix::zeros(n, cap),
-            kq: DMatrix::zeros(n, cap),
-            kr: DMatrix::zeros(cap, cap),
-            dim: 0,
-            last: (0, 0),
-            stalled: false,
-        }
-    }
-
-    fn grow(&mut self, cap: usize) {
-        let n = self.q.nrows();
-        for mat in [&mut self.q, &mut self.mq, &mut self.kq] {
-            let old = std::mem::replace(mat, DMatrix::zeros(0, 0));
-            *mat = old.resize(n, cap, 0.0);
-        }
-    }
-
-    fn last_block(&self) -> (usize, usize) {
-        self.last
-    }
-
-    /// M-orthogonalise the block against the basis (block Gram–Schmidt, twice) and
-    /// itself (modified Gram–Schmidt, with deflation), then append it and extend the
-    /// projected stiffness Qᵀ K Q.
-    fn append(&mut self, k: &SymCsc, m: &SymCsc, w: &mut DMatrix<f64>) {
-        let n = w.nrows();
-        let start = self.dim;
-        let norms0: Vec<f64> = (0..w.ncols())
-            .map(|j| {
-                let v = w.column(j).into_owned();
-                let mut mv = DVector::zeros(n);
-                m.mul_vec(v.as_slice(), mv.as_mut_slice());
-                v.dot(&mv).max(0.0).sqrt()
-            })
-            .collect();
-        for _ in 0..2 {
-            if self.dim > 0 {
-                let d = self.dim;
-                let c = gemm_tn(&self.mq.as_slice()[..n * d], w.as_slice(), n);
-                gemm_sub(
-                    w.as_mut_slice(),
-                    &self.q.as_slice()[..n * d],
-                    c.as_slice(),
-                    n,
-                );
-            }
-        }
-        let mut mw = DVector::zeros(n);
-        for (j, &norm0) in norms0.iter().enumerate() {
-            if self.dim >= self.q.ncols() {
-                break;
-            }
-            let mut v = w.column(j).into_owned();
-            for _ in 0..2 {
-                for i in start..self.dim {
-                    let c = self.mq.column(i).dot(&v);
-                    v.axpy(-c, &self.q.column(i), 1.0);
-                }
-            }
-            m.mul_vec(v.as_slice(), mw.as_mut_slice());
-            let norm = v.dot(&mw).max(0.0).sqrt();
-            if norm0 == 0.0 || norm.is_nan() || norm <= 1e-10 * norm0 {
-                continue; // deflated: already in the basis
-            }
-            v /= norm;
-            mw /= norm;
-            let d = self.dim;
-            self.q.set_column(d, &v);
-            self.mq.set_column(d, &mw);
-            let mut kv = DVector::zeros(n);
-            k.mul_vec(v.as_slice(), kv.as_mut_slice());
-            self.kq.set_column(d, &kv);
-            self.dim += 1;
-        }
-        self.stalled = self.dim == start;
-        self.last = (start, self.dim - start);
-        // Projected stiffness: new columns against the whole basis.
-        let e = self.dim;
-        if self.kr.nrows() < self.q.ncols() {
-            let cap = self.q.ncols();
-            let old = std::mem::replace(&mut self.kr, DMatrix::zeros(0, 0));
-            self.kr = old.resize(cap, cap, 0.0);
-        }
-        if e > start {
-            let block = gemm_tn(
-                &self.q.as_slice()[..n * e],
-                &self.kq.as_slice()[n * start..n * e],
-                n,
-            );
-            for c in 0..(e - start) {
-                for r in 0..e {
-                    self.kr[(r, start + c)] = block[(r, c)];
-                    self.kr[(start + c, r)] = block[(r, c)];
-                }
-            }
-        }
-    }
-
     /// Rayleigh–Ritz; `Some` when the target is met with converged residuals.
     fn ritz(
         &self,
@@ -488,43 +378,4 @@ impl Basis {
             residuals: res,
         }))
     }
-}
-
-/// aᵀ b for column-major a (n × p) and b (n × q), through faer's gemm.
-fn gemm_tn(a: &[f64], b: &[f64], n: usize) -> DMatrix<f64> {
-    let (p, q) = (a.len() / n, b.len() / n);
-    let mut c = DMatrix::zeros(p, q);
-    let ar = faer::MatRef::from_column_major_slice(a, n, p);
-    let br = faer::MatRef::from_column_major_slice(b, n, q);
-    let cm = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), p, q);
-    faer::linalg::matmul::matmul(
-        cm,
-        faer::Accum::Replace,
-        ar.transpose(),
-        br,
-        1.0,
-        faer::Par::Seq,
-    );
-    c
-}
-
-/// a y for column-major a (n × d) and y (d × q).
-fn gemm_nn(a: &[f64], y: &[f64], n: usize, q: usize) -> DMatrix<f64> {
-    let d = a.len() / n;
-    let mut c = DMatrix::zeros(n, q);
-    let ar = faer::MatRef::from_column_major_slice(a, n, d);
-    let yr = faer::MatRef::from_column_major_slice(y, d, q);
-    let cm = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), n, q);
-    faer::linalg::matmul::matmul(cm, faer::Accum::Replace, ar, yr, 1.0, faer::Par::Seq);
-    c
-}
-
-/// w −= a c for column-major w (n × q), a (n × p), c (p × q).
-fn gemm_sub(w: &mut [f64], a: &[f64], c: &[f64], n: usize) {
-    let p = a.len() / n;
-    let q = w.len() / n;
-    let ar = faer::MatRef::from_column_major_slice(a, n, p);
-    let cr = faer::MatRef::from_column_major_slice(c, p, q);
-    let wm = faer::MatMut::from_column_major_slice_mut(w, n, q);
-    faer::linalg::matmul::matmul(wm, faer::Accum::Add, ar, cr, -1.0, faer::Par::Seq);
 }

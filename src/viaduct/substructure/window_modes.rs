@@ -8,11 +8,13 @@
 //! many local deck modes lie below the cut-off — the single-shift solver of
 //! [`super::super::modal`] needs a basis of ≈ 2.5 × all modes and stalls on shell spans.
 
+use super::super::block_products::gemm_nn;
 use super::super::error::ViaductError;
+use super::super::krylov_basis::Basis;
 use super::super::modal::{dense_modes, Modes, DENSE_LIMIT};
 use super::super::sparse::SymCsc;
 use super::shifted::{Pencil, ShiftedFactor};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
@@ -187,111 +189,7 @@ fn start_block(n: usize, b: usize, seed: u64) -> DMatrix<f64> {
     })
 }
 
-/// M-orthonormal basis with its K and M images and the projected stiffness.
-struct Basis {
-    q: DMatrix<f64>,
-    mq: DMatrix<f64>,
-    kq: DMatrix<f64>,
-    /// Projected stiffness Qᵀ K Q.
-    kr: DMatrix<f64>,
-    dim: usize,
-    last: (usize, usize),
-    stalled: bool,
-}
-
 impl Basis {
-    fn new(n: usize, cap: usize) -> Self {
-        Self {
-            q: DMatrix::zeros(n, cap),
-            mq: DMatrix::zeros(n, cap),
-            kq: DMatrix::zeros(n, cap),
-            kr: DMatrix::zeros(cap, cap),
-            dim: 0,
-            last: (0, 0),
-            stalled: false,
-        }
-    }
-
-    /// M-orthogonalise `w` against the basis (block Gram–Schmidt twice, then within the
-    /// block with deflation) and append it, extending Qᵀ K Q. M and K are applied to whole
-    /// blocks (one pass over the matrix each); M w is carried through the within-block
-    /// step and recomputed where it cancels.
-    fn append(&mut self, k: &SymCsc, m: &SymCsc, w: &mut DMatrix<f64>) {
-        let n = w.nrows();
-        let start = self.dim;
-        let mut mw = DMatrix::zeros(n, w.ncols());
-        mul_block(m, w, &mut mw);
-        let norms0: Vec<f64> = (0..w.ncols())
-            .map(|j| w.column(j).dot(&mw.column(j)).max(0.0).sqrt())
-            .collect();
-        for _ in 0..2 {
-            if self.dim > 0 {
-                let d = self.dim;
-                let c = gemm_tn(&self.mq.as_slice()[..n * d], w.as_slice(), n);
-                gemm_sub(
-                    w.as_mut_slice(),
-                    &self.q.as_slice()[..n * d],
-                    c.as_slice(),
-                    n,
-                );
-            }
-        }
-        // M w afresh: the orthogonalised block is a small remainder of w, and carrying M w
-        // through the subtraction would lose its accuracy.
-        mul_block(m, w, &mut mw);
-        let mut mv = DVector::zeros(n);
-        for (j, &norm0) in norms0.iter().enumerate() {
-            if self.dim >= self.q.ncols() {
-                break;
-            }
-            let mut v = w.column(j).into_owned();
-            let mut mvj = mw.column(j).into_owned();
-            for _ in 0..2 {
-                for i in start..self.dim {
-                    let c = self.mq.column(i).dot(&v);
-                    v.axpy(-c, &self.q.column(i), 1.0);
-                    mvj.axpy(-c, &self.mq.column(i), 1.0);
-                }
-            }
-            let mut norm = v.dot(&mvj).max(0.0).sqrt();
-            if norm < 1e-4 * norm0 {
-                // Heavy cancellation: recompute M v rather than trust the carried one.
-                m.mul_vec(v.as_slice(), mv.as_mut_slice());
-                mvj.copy_from(&mv);
-                norm = v.dot(&mvj).max(0.0).sqrt();
-            }
-            if norm0 == 0.0 || norm.is_nan() || norm <= 1e-10 * norm0 {
-                continue;
-            }
-            let d = self.dim;
-            self.q.set_column(d, &(&v / norm));
-            self.mq.set_column(d, &(&mvj / norm));
-            self.dim += 1;
-        }
-        if self.dim > start {
-            let qn = self.q.columns(start, self.dim - start).into_owned();
-            let mut kn = DMatrix::zeros(n, qn.ncols());
-            mul_block(k, &qn, &mut kn);
-            self.kq.columns_mut(start, kn.ncols()).copy_from(&kn);
-        }
-        self.stalled = self.dim == start;
-        self.last = (start, self.dim - start);
-        let e = self.dim;
-        if e > start {
-            let block = gemm_tn(
-                &self.q.as_slice()[..n * e],
-                &self.kq.as_slice()[n * start..n * e],
-                n,
-            );
-            for c in 0..(e - start) {
-                for r in 0..e {
-                    self.kr[(r, start + c)] = block[(r, c)];
-                    self.kr[(start + c, r)] = block[(r, c)];
-                }
-            }
-        }
-    }
-
     /// Rayleigh–Ritz: `Some` when exactly `count` converged pairs lie in (a, b].
     fn ritz_in(&self, (a, b): (f64, f64), count: usize) -> Option<Vec<(f64, Vec<f64>, f64)>> {
         let d = self.dim;
@@ -331,69 +229,6 @@ impl Basis {
                 .collect(),
         )
     }
-}
-
-/// Y = A X for a block X (n × b): one pass over A's entries, the block's rows
-/// contiguous (X and Y transposed to row-major).
-fn mul_block(a: &SymCsc, x: &DMatrix<f64>, y: &mut DMatrix<f64>) {
-    let (n, b) = (x.nrows(), x.ncols());
-    let xt = x.transpose();
-    let xt = xt.as_slice();
-    let mut yt = vec![0.0; n * b];
-    for c in 0..n {
-        let xc = &xt[c * b..(c + 1) * b];
-        for p in a.col_ptr[c]..a.col_ptr[c + 1] {
-            let (r, v) = (a.rows[p], a.vals[p]);
-            let yr = &mut yt[r * b..(r + 1) * b];
-            for (yy, xx) in yr.iter_mut().zip(xc) {
-                *yy += v * xx;
-            }
-        }
-    }
-    for j in 0..b {
-        for r in 0..n {
-            y[(r, j)] = yt[r * b + j];
-        }
-    }
-}
-
-/// aᵀ b for column-major a (n × p) and b (n × q).
-fn gemm_tn(a: &[f64], b: &[f64], n: usize) -> DMatrix<f64> {
-    let (p, q) = (a.len() / n, b.len() / n);
-    let mut c = DMatrix::zeros(p, q);
-    let ar = faer::MatRef::from_column_major_slice(a, n, p);
-    let br = faer::MatRef::from_column_major_slice(b, n, q);
-    let cm = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), p, q);
-    faer::linalg::matmul::matmul(
-        cm,
-        faer::Accum::Replace,
-        ar.transpose(),
-        br,
-        1.0,
-        faer::Par::Seq,
-    );
-    c
-}
-
-/// a y for column-major a (n × d) and y (d × q).
-fn gemm_nn(a: &[f64], y: &[f64], n: usize, q: usize) -> DMatrix<f64> {
-    let d = a.len() / n;
-    let mut c = DMatrix::zeros(n, q);
-    let ar = faer::MatRef::from_column_major_slice(a, n, d);
-    let yr = faer::MatRef::from_column_major_slice(y, d, q);
-    let cm = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), n, q);
-    faer::linalg::matmul::matmul(cm, faer::Accum::Replace, ar, yr, 1.0, faer::Par::Seq);
-    c
-}
-
-/// w −= a c.
-fn gemm_sub(w: &mut [f64], a: &[f64], c: &[f64], n: usize) {
-    let p = a.len() / n;
-    let q = w.len() / n;
-    let ar = faer::MatRef::from_column_major_slice(a, n, p);
-    let cr = faer::MatRef::from_column_major_slice(c, p, q);
-    let wm = faer::MatMut::from_column_major_slice_mut(w, n, q);
-    faer::linalg::matmul::matmul(wm, faer::Accum::Add, ar, cr, -1.0, faer::Par::Seq);
 }
 
 #[cfg(test)]

@@ -1,0 +1,152 @@
+//! The M-orthonormal block Krylov basis shared by the mode solvers (the global
+//! [`super::modal`] and the span windows of [`super::substructure`]): each block is
+//! M-orthogonalised against the basis and itself, with its K and M images and the
+//! projected stiffness Qᵀ K Q kept up to date for Rayleigh–Ritz.
+
+use super::block_products::{gemm_sub, gemm_tn};
+use super::sparse::SymCsc;
+use nalgebra::{DMatrix, DVector};
+
+/// M-orthonormal basis with its K and M images and the projected stiffness.
+pub(crate) struct Basis {
+    pub q: DMatrix<f64>,
+    pub mq: DMatrix<f64>,
+    pub kq: DMatrix<f64>,
+    /// Projected stiffness Qᵀ K Q.
+    pub kr: DMatrix<f64>,
+    pub dim: usize,
+    pub last: (usize, usize),
+    pub stalled: bool,
+}
+
+impl Basis {
+    pub fn new(n: usize, cap: usize) -> Self {
+        Self {
+            q: DMatrix::zeros(n, cap),
+            mq: DMatrix::zeros(n, cap),
+            kq: DMatrix::zeros(n, cap),
+            kr: DMatrix::zeros(cap, cap),
+            dim: 0,
+            last: (0, 0),
+            stalled: false,
+        }
+    }
+
+    /// M-orthogonalise `w` against the basis (block Gram–Schmidt twice, then within the
+    /// block with deflation) and append it, extending Qᵀ K Q. M and K are applied to whole
+    /// blocks (one pass over the matrix each); M w is carried through the within-block
+    /// step and recomputed where it cancels.
+    pub fn append(&mut self, k: &SymCsc, m: &SymCsc, w: &mut DMatrix<f64>) {
+        if self.kr.nrows() < self.q.ncols() {
+            let cap = self.q.ncols();
+            let old = std::mem::replace(&mut self.kr, DMatrix::zeros(0, 0));
+            self.kr = old.resize(cap, cap, 0.0);
+        }
+        let n = w.nrows();
+        let start = self.dim;
+        let mut mw = DMatrix::zeros(n, w.ncols());
+        mul_block(m, w, &mut mw);
+        let norms0: Vec<f64> = (0..w.ncols())
+            .map(|j| w.column(j).dot(&mw.column(j)).max(0.0).sqrt())
+            .collect();
+        for _ in 0..2 {
+            if self.dim > 0 {
+                let d = self.dim;
+                let c = gemm_tn(&self.mq.as_slice()[..n * d], w.as_slice(), n);
+                gemm_sub(
+                    w.as_mut_slice(),
+                    &self.q.as_slice()[..n * d],
+                    c.as_slice(),
+                    n,
+                );
+            }
+        }
+        // M w afresh: the orthogonalised block is a small remainder of w, and carrying M w
+        // through the subtraction would lose its accuracy.
+        mul_block(m, w, &mut mw);
+        let mut mv = DVector::zeros(n);
+        for (j, &norm0) in norms0.iter().enumerate() {
+            if self.dim >= self.q.ncols() {
+                break;
+            }
+            let mut v = w.column(j).into_owned();
+            let mut mvj = mw.column(j).into_owned();
+            for _ in 0..2 {
+                for i in start..self.dim {
+                    let c = self.mq.column(i).dot(&v);
+                    v.axpy(-c, &self.q.column(i), 1.0);
+                    mvj.axpy(-c, &self.mq.column(i), 1.0);
+                }
+            }
+            let mut norm = v.dot(&mvj).max(0.0).sqrt();
+            if norm < 1e-4 * norm0 {
+                // Heavy cancellation: recompute M v rather than trust the carried one.
+                m.mul_vec(v.as_slice(), mv.as_mut_slice());
+                mvj.copy_from(&mv);
+                norm = v.dot(&mvj).max(0.0).sqrt();
+            }
+            if norm0 == 0.0 || norm.is_nan() || norm <= 1e-10 * norm0 {
+                continue;
+            }
+            let d = self.dim;
+            self.q.set_column(d, &(&v / norm));
+            self.mq.set_column(d, &(&mvj / norm));
+            self.dim += 1;
+        }
+        if self.dim > start {
+            let qn = self.q.columns(start, self.dim - start).into_owned();
+            let mut kn = DMatrix::zeros(n, qn.ncols());
+            mul_block(k, &qn, &mut kn);
+            self.kq.columns_mut(start, kn.ncols()).copy_from(&kn);
+        }
+        self.stalled = self.dim == start;
+        self.last = (start, self.dim - start);
+        let e = self.dim;
+        if e > start {
+            let block = gemm_tn(
+                &self.q.as_slice()[..n * e],
+                &self.kq.as_slice()[n * start..n * e],
+                n,
+            );
+            for c in 0..(e - start) {
+                for r in 0..e {
+                    self.kr[(r, start + c)] = block[(r, c)];
+                    self.kr[(start + c, r)] = block[(r, c)];
+                }
+            }
+        }
+    }
+
+    /// Room for `cap` vectors (the projected stiffness follows at the next append).
+    pub fn grow(&mut self, cap: usize) {
+        let n = self.q.nrows();
+        for mat in [&mut self.q, &mut self.mq, &mut self.kq] {
+            let old = std::mem::replace(mat, DMatrix::zeros(0, 0));
+            *mat = old.resize(n, cap, 0.0);
+        }
+    }
+}
+
+/// Y = A X for a block X (n × b): one pass over A's entries, the block's rows
+/// contiguous (X and Y transposed to row-major).
+pub(crate) fn mul_block(a: &SymCsc, x: &DMatrix<f64>, y: &mut DMatrix<f64>) {
+    let (n, b) = (x.nrows(), x.ncols());
+    let xt = x.transpose();
+    let xt = xt.as_slice();
+    let mut yt = vec![0.0; n * b];
+    for c in 0..n {
+        let xc = &xt[c * b..(c + 1) * b];
+        for p in a.col_ptr[c]..a.col_ptr[c + 1] {
+            let (r, v) = (a.rows[p], a.vals[p]);
+            let yr = &mut yt[r * b..(r + 1) * b];
+            for (yy, xx) in yr.iter_mut().zip(xc) {
+                *yy += v * xx;
+            }
+        }
+    }
+    for j in 0..b {
+        for r in 0..n {
+            y[(r, j)] = yt[r * b + j];
+        }
+    }
+}
