@@ -150,3 +150,16 @@ pub(crate) fn mul_block(a: &SymCsc, x: &DMatrix<f64>, y: &mut DMatrix<f64>) {
         }
     }
 }
+
+/// Deterministic pseudo-random start vectors (splitmix64; `seed` 0 for the global solver).
+pub(crate) fn start_block(n: usize, b: usize, seed: u64) -> DMatrix<f64> {
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15 ^ seed;
+    DMatrix::from_fn(n, b, |_, _| {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    })
+}

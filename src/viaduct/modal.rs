@@ -11,7 +11,7 @@
 
 use super::block_products::gemm_nn;
 use super::error::ViaductError;
-use super::krylov_basis::Basis;
+use super::krylov_basis::{start_block, Basis};
 use super::sparse::SymCsc;
 use super::structure::{side_index, Viaduct};
 use crate::track::Side;
@@ -225,19 +225,6 @@ fn select(all: Modes, target: ModeTarget) -> Modes {
 /// the order of the residual squared, so 1e-6 still gives frequencies to ~1e-12.
 const TOLERANCE: f64 = 1e-6;
 
-/// Deterministic pseudo-random start vectors (splitmix64).
-fn start_block(n: usize, b: usize) -> DMatrix<f64> {
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    DMatrix::from_fn(n, b, |_, _| {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    })
-}
-
 fn krylov_modes(
     k: &SymCsc,
     m: &SymCsc,
@@ -255,7 +242,7 @@ fn krylov_modes(
     };
     let mut cap = (2 * wanted + 4 * b).min(n);
     let mut basis = Basis::new(n, cap);
-    let mut w = start_block(n, b);
+    let mut w = start_block(n, b, 0);
     // Shift-invert Krylov needs about 2.5–3.5× the wanted count: do not check earlier.
     let mut next_check = (wanted + 2 * b).max(5 * wanted / 2);
     loop {

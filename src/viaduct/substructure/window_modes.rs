@@ -10,7 +10,7 @@
 
 use super::super::block_products::gemm_nn;
 use super::super::error::ViaductError;
-use super::super::krylov_basis::Basis;
+use super::super::krylov_basis::{start_block, Basis};
 use super::super::modal::{dense_modes, Modes, DENSE_LIMIT};
 use super::super::sparse::SymCsc;
 use super::shifted::{Pencil, ShiftedFactor};
@@ -174,19 +174,6 @@ fn solve_window(
         }
         w = next;
     }
-}
-
-/// Deterministic pseudo-random start vectors (splitmix64).
-fn start_block(n: usize, b: usize, seed: u64) -> DMatrix<f64> {
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15 ^ seed;
-    DMatrix::from_fn(n, b, |_, _| {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    })
 }
 
 impl Basis {
