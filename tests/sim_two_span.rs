@@ -27,9 +27,7 @@
 
 mod common;
 
-use guideway::run_control::{CancelToken, NoProgress, RunControl};
-use guideway::sim::channels::{resolve, ChannelSource, Kinematic, PathSeg};
-use guideway::sim::{ChannelDef, Coupling, SimOptions, Simulation};
+use guideway::sim::{Coupling, SimOptions, Simulation};
 use guideway::track::StraightAlignment;
 use guideway::train::multibody::VehicleSpec;
 use guideway::train::train::{MagnetSystemSpec, Train};
@@ -41,7 +39,9 @@ use guideway::viaduct::{DampingSpec, Viaduct, ViaductSpec};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use common::beam_vehicle::{peak_abs, section, train_length, vehicle, G, L, START};
+use common::beam_vehicle::{
+    body_az, girder_mid, peak_abs, run_to_end, section, train_length, vehicle, G, L, START,
+};
 /// Modes of each family in the reference solutions (up to βL ≈ 12.25π).
 const MODES_PER_FAMILY: usize = 12;
 
@@ -331,41 +331,6 @@ struct Run {
 fn simulate(v: &VehicleSpec, body_name: &str, speed: f64, dt: f64, coupling: Coupling) -> Run {
     let train = Train::build(v, &MagnetSystemSpec::default()).unwrap();
     let viaduct = beam();
-    let mid = |span: i64| {
-        let segs = vec![
-            PathSeg {
-                name: "girder".into(),
-                index: vec![span],
-                arg: None,
-            },
-            PathSeg {
-                name: "mid".into(),
-                index: vec![],
-                arg: None,
-            },
-            PathSeg {
-                name: "uz".into(),
-                index: vec![],
-                arg: None,
-            },
-        ];
-        resolve(
-            &format!("girder[{span}].mid.uz"),
-            &segs,
-            &train,
-            Some(&viaduct),
-        )
-        .unwrap()
-    };
-    let body = ChannelDef {
-        name: "body.az".into(),
-        unit: "m/s^2",
-        source: ChannelSource::Body {
-            body: train.body(body_name).unwrap(),
-            component: 2,
-            q: Kinematic::Acc,
-        },
-    };
     let stepper = Box::new(DirectNewmark::new(viaduct.clone(), StepOptions::new(dt)).unwrap());
     let opts = SimOptions {
         dt,
@@ -375,19 +340,14 @@ fn simulate(v: &VehicleSpec, body_name: &str, speed: f64, dt: f64, coupling: Cou
         tolerance: 1e-12,
         ..SimOptions::default()
     };
-    let channels = vec![mid(1), mid(2), body];
-    let mut sim = Simulation::new(train, Some(stepper), None, opts, channels).unwrap();
+    let channels = vec![
+        girder_mid(&train, &viaduct, 1),
+        girder_mid(&train, &viaduct, 2),
+        body_az(&train, body_name),
+    ];
+    let sim = Simulation::new(train, Some(stepper), None, opts, channels).unwrap();
     let t_end = (2.0 * L + 1.0 + train_length(v)) / speed + 0.3;
-    let mut progress = NoProgress;
-    sim.run_until(
-        t_end,
-        &mut RunControl {
-            cancel: CancelToken::new(),
-            progress: &mut progress,
-        },
-    )
-    .unwrap();
-    let g = sim.finish();
+    let g = run_to_end(sim, t_end);
     Run {
         t: g.time.to_vec(),
         mid: [

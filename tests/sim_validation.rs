@@ -8,9 +8,7 @@
 //! - time-step convergence of the peaks.
 
 mod common;
-use guideway::run_control::{CancelToken, NoProgress, RunControl};
-use guideway::sim::channels::{resolve, ChannelSource, Kinematic, PathSeg};
-use guideway::sim::{ChannelDef, Coupling, Scheme, SimOptions, Simulation};
+use guideway::sim::{Coupling, Scheme, SimOptions, Simulation};
 use guideway::track::StraightAlignment;
 use guideway::train::multibody::VehicleSpec;
 use guideway::train::train::{MagnetSystemSpec, Train};
@@ -23,7 +21,9 @@ use guideway::viaduct::{DampingSpec, Viaduct, ViaductSpec};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use common::beam_vehicle::{peak_abs, section, train_length, vehicle, G, L, START};
+use common::beam_vehicle::{
+    body_az, girder_mid, peak_abs, run_to_end, section, train_length, vehicle, G, L, START,
+};
 
 fn beam() -> Arc<Viaduct> {
     let mut spec = ViaductSpec::simply_supported(1, L, GirderSpec::Section(section()));
@@ -61,31 +61,7 @@ fn simulate_body(
 ) -> Run {
     let train = Train::build(v, &MagnetSystemSpec::default()).unwrap();
     let viaduct = beam();
-    let segs = |n: &[(&str, Option<i64>)]| -> Vec<PathSeg> {
-        n.iter()
-            .map(|(s, i)| PathSeg {
-                name: s.to_string(),
-                index: i.iter().copied().collect(),
-                arg: None,
-            })
-            .collect()
-    };
-    let mid = resolve(
-        "girder[1].mid.uz",
-        &segs(&[("girder", Some(1)), ("mid", None), ("uz", None)]),
-        &train,
-        Some(&viaduct),
-    )
-    .unwrap();
-    let body = ChannelDef {
-        name: "body.az".into(),
-        unit: "m/s^2",
-        source: ChannelSource::Body {
-            body: train.body(body_name).unwrap(),
-            component: 2,
-            q: Kinematic::Acc,
-        },
-    };
+    let (mid, body) = (girder_mid(&train, &viaduct, 1), body_az(&train, body_name));
     let stepper: Box<dyn Stepper> = match scheme {
         Scheme::Implicit => {
             Box::new(DirectNewmark::new(viaduct.clone(), StepOptions::new(dt)).unwrap())
@@ -103,19 +79,9 @@ fn simulate_body(
         tolerance: 1e-12,
         ..SimOptions::default()
     };
-    let mut sim = Simulation::new(train, Some(stepper), None, opts, vec![mid, body]).unwrap();
-    let length = train_length(v);
-    let t_end = (L + 1.0 + length) / speed + 0.4;
-    let mut progress = NoProgress;
-    sim.run_until(
-        t_end,
-        &mut RunControl {
-            cancel: CancelToken::new(),
-            progress: &mut progress,
-        },
-    )
-    .unwrap();
-    let g = sim.finish();
+    let sim = Simulation::new(train, Some(stepper), None, opts, vec![mid, body]).unwrap();
+    let t_end = (L + 1.0 + train_length(v)) / speed + 0.4;
+    let g = run_to_end(sim, t_end);
     Run {
         t: g.time.to_vec(),
         mid: g.series["girder[1].mid.uz"].values.to_vec(),

@@ -42,3 +42,61 @@ pub fn train_length(v: &VehicleSpec) -> f64 {
 pub fn peak_abs(x: &[f64]) -> f64 {
     x.iter().fold(0.0f64, |a, b| a.max(b.abs()))
 }
+
+/// The channel `girder[span].mid.uz` of a built train and viaduct.
+pub fn girder_mid(
+    train: &guideway::train::train::Train,
+    viaduct: &guideway::viaduct::Viaduct,
+    span: i64,
+) -> guideway::sim::ChannelDef {
+    use guideway::sim::channels::{resolve, PathSeg};
+    let seg = |name: &str, index: Vec<i64>| PathSeg {
+        name: name.into(),
+        index,
+        arg: None,
+    };
+    let segs = [
+        seg("girder", vec![span]),
+        seg("mid", vec![]),
+        seg("uz", vec![]),
+    ];
+    resolve(
+        &format!("girder[{span}].mid.uz"),
+        &segs,
+        train,
+        Some(viaduct),
+    )
+    .unwrap()
+}
+
+/// The vertical acceleration of body `name`, as channel `body.az`.
+pub fn body_az(train: &guideway::train::train::Train, name: &str) -> guideway::sim::ChannelDef {
+    use guideway::sim::channels::{ChannelSource, Kinematic};
+    guideway::sim::ChannelDef {
+        name: "body.az".into(),
+        unit: "m/s^2",
+        source: ChannelSource::Body {
+            body: train.body(name).unwrap(),
+            component: 2,
+            q: Kinematic::Acc,
+        },
+    }
+}
+
+/// Run to `t_end` (no cancel, no progress) and hand back the recorded channels.
+pub fn run_to_end(
+    mut sim: guideway::sim::Simulation,
+    t_end: f64,
+) -> guideway::channel::ChannelGroup {
+    use guideway::run_control::{CancelToken, NoProgress, RunControl};
+    let mut progress = NoProgress;
+    sim.run_until(
+        t_end,
+        &mut RunControl {
+            cancel: CancelToken::new(),
+            progress: &mut progress,
+        },
+    )
+    .unwrap();
+    sim.finish()
+}
