@@ -5,9 +5,9 @@
 //! is checked against 2/ω_max, with ω_max from a power iteration on M⁻¹K.
 
 use super::error::ViaductError;
+use super::factor::Factor;
 use super::probe::{ProbeRows, ProbeState};
 use super::rail_map::{RailLoad, RailState};
-use super::sparse::Factor;
 use super::stepper::{StepOptions, Stepper};
 use super::structure::Viaduct;
 use crate::track::Side;

@@ -13,11 +13,11 @@
 
 use super::damping::rayleigh_ratio;
 use super::error::ViaductError;
+use super::factor::Factor;
 use super::kernels::{axpy, dot2, simd_available};
 use super::modal::{ModeTarget, Modes};
 use super::probe::{ProbeRows, ProbeState};
 use super::rail_map::{RailLoad, RailState, ROW_DOFS};
-use super::sparse::Factor;
 use super::stepper::{Newmark, StepOptions, Stepper};
 use super::structure::{side_index, Viaduct};
 use crate::track::Side;

@@ -2,15 +2,22 @@
 //!
 //! K_eff = K + (2/h) C + (4/h²) M is constant: factored once (sparse Cholesky) and reused
 //! by every trial. The history part of the right-hand side depends only on the committed
-//! state, so it is formed once per step, at commit.
+//! state, so it is formed once per step, at commit ([`History`]: one pass over M). On a
+//! long viaduct the solves are windowed ([`WindowSolver`]): the first trial of a step as
+//! two halves on two threads, and every further trial — which changes only the pole
+//! loads — as a correction on a window around the train.
 
+use super::dof_position::dof_arc_lengths;
 use super::error::ViaductError;
+use super::factor::Factor;
+use super::history::History;
 use super::pole_weights::PoleWeights;
 use super::probe::{ProbeRows, ProbeState};
 use super::rail_map::{RailLoad, RailState};
-use super::sparse::{Factor, SymCsc};
+use super::sparse::SymCsc;
 use super::stepper::{Newmark, StepOptions, Stepper};
 use super::structure::Viaduct;
+use super::window_solver::WindowSolver;
 use crate::track::Side;
 use std::sync::Arc;
 
@@ -32,6 +39,18 @@ impl State {
     }
 }
 
+/// What the step's trials solved so far.
+#[derive(Debug, Clone)]
+struct Solved {
+    /// Right-hand side of the first trial (history + its pole loads).
+    b: Vec<f64>,
+    /// Loads and displacements of the first trial: the base of the corrections.
+    loads: Vec<RailLoad>,
+    u: Vec<f64>,
+    /// Whether the current trial is a correction (its load change is in `df`).
+    corrected: bool,
+}
+
 /// The direct integrator.
 #[derive(Debug, Clone)]
 pub struct DirectNewmark {
@@ -41,13 +60,16 @@ pub struct DirectNewmark {
     committed: State,
     trial: State,
     history: Vec<f64>,
+    former: History,
     static_u: Option<Vec<f64>>,
     time: f64,
-    /// M and C on one pattern, for the fused history product.
-    mc: (SymCsc, SymCsc),
-    /// Work vectors of [`Self::form_history`] (no allocation per step).
-    work: [Vec<f64>; 2],
     poles: PoleWeights,
+    windows: Option<WindowSolver>,
+    /// This step's trials (none yet: `None`).
+    solved: Option<Solved>,
+    /// Work vectors of the corrections: load change, displacement change.
+    df: Vec<f64>,
+    du: Vec<f64>,
 }
 
 impl DirectNewmark {
@@ -57,12 +79,16 @@ impl DirectNewmark {
         let nm = Newmark::new(options.dt);
         let keff = SymCsc::combine(&[(&viaduct.k, 1.0), (&viaduct.c, nm.a1), (&viaduct.m, nm.a0)]);
         let factor = keff.cholesky("the effective stiffness K + 2C/h + 4M/h²")?;
+        let windows = match dof_arc_lengths(&viaduct) {
+            Some(s) if options.windows => WindowSolver::new(keff, s, &factor)?,
+            _ => None,
+        };
         let static_u = if options.self_weight {
             Some(viaduct.static_response(&[], true)?)
         } else {
             None
         };
-        let mc = SymCsc::on_union(&viaduct.m, &viaduct.c);
+        let former = History::new(&viaduct.m, &viaduct.c_springs, viaduct.alpha, viaduct.beta);
         let mut s = Self {
             viaduct,
             nm,
@@ -70,11 +96,14 @@ impl DirectNewmark {
             committed: State::zero(n),
             trial: State::zero(n),
             history: vec![0.0; n],
+            former,
             static_u,
             time: 0.0,
-            mc,
-            work: [vec![0.0; n], vec![0.0; n]],
             poles: PoleWeights::default(),
+            windows,
+            solved: None,
+            df: vec![0.0; n],
+            du: vec![0.0; n],
         };
         s.form_history();
         Ok(s)
@@ -85,17 +114,90 @@ impl DirectNewmark {
         &self.viaduct
     }
 
-    /// M(a0 u + a2 v + a) + C(a1 u + v) from the committed state.
+    /// Whether the solves are windowed (and the margin, m).
+    pub fn window_margin(&self) -> Option<f64> {
+        self.windows.as_ref().map(|w| w.margin)
+    }
+
+    /// The history part of the next step's right-hand side, from the committed state.
     fn form_history(&mut self) {
-        let n = self.viaduct.n_dofs();
         let c = &self.committed;
-        let nm = self.nm;
-        let [xm, xc] = &mut self.work;
-        xm.clear();
-        xm.extend((0..n).map(|i| nm.a0 * c.u[i] + nm.a2 * c.v[i] + c.a[i]));
-        xc.clear();
-        xc.extend((0..n).map(|i| nm.a1 * c.u[i] + c.v[i]));
-        SymCsc::mul_pair(&self.mc.0, &self.mc.1, xm, xc, &mut self.history);
+        let solved = self.solved.as_ref().map(|s| {
+            let db = s.corrected.then_some(self.df.as_slice());
+            (s.b.as_slice(), db)
+        });
+        self.former.form(
+            &self.nm,
+            [&c.u, &c.v, &c.a],
+            solved,
+            &self.viaduct.k,
+            &mut self.history,
+        );
+    }
+
+    /// The first trial of a step: the full solve.
+    fn first_trial(&mut self, loads: &[RailLoad]) {
+        let mut b = self.solved.take().map(|s| s.b).unwrap_or_default();
+        b.clear();
+        b.extend_from_slice(&self.history);
+        for (p, l) in loads.iter().enumerate() {
+            self.poles.add_load(p, l.fy, l.fz, &mut b);
+        }
+        let mut u = std::mem::take(&mut self.trial.u);
+        match &mut self.windows {
+            Some(w) => w.solve_full(&b, &mut u),
+            None => {
+                u.clone_from(&b);
+                self.factor.solve_in_place(&mut u);
+            }
+        }
+        let c = &self.committed;
+        let t = &mut self.trial;
+        for (i, &u1) in u.iter().enumerate() {
+            let (v1, a1) = self.nm.update(c.u[i], c.v[i], c.a[i], u1);
+            t.v[i] = v1;
+            t.a[i] = a1;
+        }
+        let first_u = if self.windows.is_some() {
+            u.clone()
+        } else {
+            Vec::new()
+        };
+        t.u = u;
+        self.solved = Some(Solved {
+            b,
+            loads: loads.to_vec(),
+            u: first_u,
+            corrected: false,
+        });
+    }
+
+    /// A further trial of the step: only the pole loads changed, so the displacement is the
+    /// first trial's plus K_eff⁻¹ (load change), solved on the window around the train.
+    fn correct(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
+        let solved = self.solved.as_mut().expect("checked by the caller");
+        let (df, du) = (&mut self.df, &mut self.du);
+        df.iter_mut().for_each(|x| *x = 0.0);
+        let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (p, (l, l1)) in loads.iter().zip(&solved.loads).enumerate() {
+            if self.poles.located(p) {
+                self.poles.add_load(p, l.fy - l1.fy, l.fz - l1.fz, df);
+                (a, b) = (a.min(l.s), b.max(l.s));
+            }
+        }
+        solved.corrected = true;
+        if a > b {
+            return Ok(()); // no pole on the viaduct: the first trial stands
+        }
+        let w = self.windows.as_mut().expect("checked by the caller");
+        let pair = w.solve_local((a, b), df, du)?;
+        let (c, t) = (&self.committed, &mut self.trial);
+        for i in pair.iter().flat_map(|w| w.owned()) {
+            let u = solved.u[i] + du[i];
+            let (v, acc) = self.nm.update(c.u[i], c.v[i], c.a[i], u);
+            (t.u[i], t.v[i], t.a[i]) = (u, v, acc);
+        }
+        Ok(())
     }
 
     fn with_static(&self, rows: &ProbeRows, x: &[f64]) -> [f64; 6] {
@@ -118,28 +220,22 @@ impl Stepper for DirectNewmark {
     }
 
     fn trial(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
-        // Reuse the trial displacement buffer as the right-hand side (no allocation).
-        let mut rhs = std::mem::take(&mut self.trial.u);
-        rhs.clear();
-        rhs.extend_from_slice(&self.history);
         if !self.poles.matches(loads.iter().map(|l| (l.side, l.s))) {
             let su = self.static_u.as_deref();
             self.poles
                 .rebuild(&self.viaduct, su, loads.iter().map(|l| (l.side, l.s)));
         }
-        for (p, l) in loads.iter().enumerate() {
-            self.poles.add_load(p, l.fy, l.fz, &mut rhs);
+        let same_step = self
+            .solved
+            .as_ref()
+            .is_some_and(|s| s.loads.len() == loads.len());
+        if same_step && self.windows.is_some() {
+            self.correct(loads)
+        } else {
+            // Without windows every trial is a full solve.
+            self.first_trial(loads);
+            Ok(())
         }
-        self.factor.solve_in_place(&mut rhs);
-        let c = &self.committed;
-        let t = &mut self.trial;
-        for (i, &u1) in rhs.iter().enumerate() {
-            let (v1, a1) = self.nm.update(c.u[i], c.v[i], c.a[i], u1);
-            t.v[i] = v1;
-            t.a[i] = a1;
-        }
-        t.u = rhs;
-        Ok(())
     }
 
     fn commit(&mut self) {
@@ -147,6 +243,7 @@ impl Stepper for DirectNewmark {
         self.trial.clone_from(&self.committed);
         self.time += self.nm.h;
         self.form_history();
+        self.solved = None;
     }
 
     fn set_static(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
@@ -154,6 +251,7 @@ impl Stepper for DirectNewmark {
         self.committed = State::zero(n);
         self.committed.u = self.viaduct.static_response(loads, false)?;
         self.trial = self.committed.clone();
+        self.solved = None;
         self.form_history();
         Ok(())
     }

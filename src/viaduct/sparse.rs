@@ -1,12 +1,10 @@
 //! Sparse symmetric matrices: triplet assembly through the DOF map, CSC storage (both
-//! triangles, so products are plain), and a reusable sparse Cholesky factor (faer).
+//! triangles, so products are plain), and their Cholesky factor ([`Factor`]).
 
 use super::dofs::DofMap;
 use super::error::ViaductError;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::Llt;
+use super::factor::Factor;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{MatMut, Side};
 
 /// Collects (row, col, value) contributions in reduced DOFs.
 #[derive(Debug, Clone, Default)]
@@ -99,49 +97,7 @@ impl SymCsc {
         }
     }
 
-    /// x·(A x) without allocating twice.
-    /// y = A x + B z for two symmetric matrices on one pattern (see
-    /// [`SymCsc::on_union`]): one pass over the indices instead of two.
-    pub fn mul_pair(a: &SymCsc, b: &SymCsc, x: &[f64], z: &[f64], y: &mut [f64]) {
-        debug_assert!(a.col_ptr == b.col_ptr && a.rows == b.rows);
-        // Symmetric: row r is column r, so each output is an independent gather and the
-        // rows split over two threads (large systems only: a join costs a few µs).
-        let n = a.n.min(y.len());
-        if a.rows.len() < 200_000 {
-            Self::gather_pair(a, b, x, z, 0, &mut y[..n]);
-            return;
-        }
-        let half = a.col_ptr[n] / 2;
-        let mid = a.col_ptr.partition_point(|&p| p < half).min(n);
-        let (lo, hi) = y[..n].split_at_mut(mid);
-        rayon::join(
-            || Self::gather_pair(a, b, x, z, 0, lo),
-            || Self::gather_pair(a, b, x, z, mid, hi),
-        );
-    }
-
-    /// Rows `first..first + y.len()` of A x + B z (symmetric A, B on one pattern).
-    fn gather_pair(a: &SymCsc, b: &SymCsc, x: &[f64], z: &[f64], first: usize, y: &mut [f64]) {
-        for (j, out) in y.iter_mut().enumerate() {
-            let r = first + j;
-            let mut s = 0.0;
-            for k in a.col_ptr[r]..a.col_ptr[r + 1] {
-                let i = a.rows[k];
-                s += a.vals[k] * x[i] + b.vals[k] * z[i];
-            }
-            *out = s;
-        }
-    }
-
-    /// `a` and `b` rewritten on the union of their patterns (explicit zeros where one
-    /// has no entry), for [`SymCsc::mul_pair`].
-    pub fn on_union(a: &SymCsc, b: &SymCsc) -> (SymCsc, SymCsc) {
-        (
-            SymCsc::combine(&[(a, 1.0), (b, 0.0)]),
-            SymCsc::combine(&[(a, 0.0), (b, 1.0)]),
-        )
-    }
-
+    /// xᵀ A y.
     pub fn quad(&self, x: &[f64], y: &[f64]) -> f64 {
         let mut s = 0.0;
         for (c, &yc) in y.iter().enumerate().take(self.n) {
@@ -208,33 +164,8 @@ impl SymCsc {
             .map_err(|_| ViaductError::InvalidStep("sparse matrix creation failed".into()))
     }
 
-    /// Sparse Cholesky factor (lower triangle), reusable for any number of solves.
+    /// Sparse Cholesky factor, reusable for any number of solves.
     pub fn cholesky(&self, what: &'static str) -> Result<Factor, ViaductError> {
-        let a = self.to_faer()?;
-        let llt = a
-            .sp_cholesky(Side::Lower)
-            .map_err(|_| ViaductError::NotPositiveDefinite { what })?;
-        Ok(Factor { llt, n: self.n })
-    }
-}
-
-/// A sparse LLᵀ factor.
-#[derive(Debug, Clone)]
-pub struct Factor {
-    llt: Llt<usize, f64>,
-    n: usize,
-}
-
-impl Factor {
-    /// Solve A x = b in place (b → x).
-    pub fn solve_in_place(&self, b: &mut [f64]) {
-        let m = MatMut::from_column_major_slice_mut(b, self.n, 1);
-        self.llt.solve_in_place(m);
-    }
-
-    /// Solve for `k` right-hand sides stored column-major in `b`.
-    pub fn solve_many_in_place(&self, b: &mut [f64], k: usize) {
-        let m = MatMut::from_column_major_slice_mut(b, self.n, k);
-        self.llt.solve_in_place(m);
+        Factor::new(&self.to_faer()?, what)
     }
 }

@@ -21,6 +21,9 @@ pub struct StepOptions {
     /// Report motion including the static self-weight deflection (the dynamic problem is
     /// solved about it either way; linear superposition makes both exact).
     pub self_weight: bool,
+    /// Let the direct stepper solve on windows along the viaduct (exact to rounding, see
+    /// [`super::window_solver`]); off only to compare with the global solve.
+    pub windows: bool,
 }
 
 impl StepOptions {
@@ -28,6 +31,7 @@ impl StepOptions {
         Self {
             dt,
             self_weight: false,
+            windows: true,
         }
     }
 

@@ -62,6 +62,15 @@ pub fn reduction(
     let r = Arc::new(SpanReduction::new(matrices, cutoff_hz)?);
     let mut c = cache().lock().unwrap_or_else(|e| e.into_inner());
     c.misses += 1;
+    // Another thread may have reduced the same span meanwhile: keep one copy, so that
+    // identical spans always share one reduction.
+    let raced = c
+        .entries
+        .get(&key)
+        .and_then(|v| v.iter().find(|x| x.matrices.same_as(&r.matrices)).cloned());
+    if let Some(first) = raced {
+        return Ok(first);
+    }
     c.entries.entry(key).or_default().push(r.clone());
     c.order.push(r.clone());
     while c.order.len() > 1 && c.order.iter().map(|r| r.bytes()).sum::<usize>() > BUDGET {

@@ -6,7 +6,8 @@
 //! solve). Statics are exact: q = Ω⁻² Φᵀ f gives u_i = K_ii⁻¹ f_i + Ψ u_b.
 
 use super::super::error::ViaductError;
-use super::super::sparse::{Factor, SymCsc, TripletBuilder};
+use super::super::factor::Factor;
+use super::super::sparse::{SymCsc, TripletBuilder};
 use super::window_modes::{modes_below, SolveStats};
 use nalgebra::DMatrix;
 use std::time::Instant;

@@ -1,0 +1,405 @@
+//! A sparse LLᵀ factor of a symmetric positive definite matrix, built for many solves.
+//!
+//! faer orders (AMD) and factors. When it picks the simplicial form — a little-filled
+//! factor, as for a beam viaduct, whose solves are bound by reading one row index per
+//! entry — the columns are regrouped here into supernodes (runs of columns sharing one
+//! row pattern below a dense triangle) stored as dense blocks: a solve then reads one
+//! index per block row and runs short dense dot products. That halves the solve time of
+//! the coupled steppers, which solve once or twice per coupling iteration. A densely
+//! filled factor (a shell deck) keeps faer's own supernodal solve.
+
+use super::error::ViaductError;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+};
+use faer::sparse::SparseColMat;
+use faer::{Conj, MatMut, Par, Side};
+use std::cell::RefCell;
+use std::sync::Arc;
+
+/// The LLᵀ factor of P A Pᵀ (P the fill-reducing permutation).
+#[derive(Debug, Clone)]
+pub struct Factor {
+    n: usize,
+    form: Form,
+}
+
+#[derive(Debug, Clone)]
+enum Form {
+    /// faer's supernodal factor and its solve.
+    Faer {
+        symbolic: Arc<SymbolicCholesky<usize>>,
+        values: Vec<f64>,
+    },
+    /// The simplicial factor regrouped into dense blocks.
+    Blocks(Blocks),
+}
+
+/// One supernode: columns `col..col + k` of L, the inverse of its dense lower k×k
+/// triangle (column-major, stored square: the solves multiply instead of running a chain
+/// of divisions, each a dependency of the next) and `r` rows below it sharing the pattern
+/// `rows[row_start..]` (row-major r×k, so each row is one contiguous dot product).
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    col: usize,
+    k: usize,
+    row_start: usize,
+    r: usize,
+    val_start: usize,
+}
+
+#[derive(Debug, Clone)]
+struct Blocks {
+    /// Position i of the permuted system is original index `perm[i]`.
+    perm: Vec<usize>,
+    nodes: Vec<Node>,
+    rows: Vec<u32>,
+    vals: Vec<f64>,
+}
+
+thread_local! {
+    /// The permuted right-hand side of a block solve (one per thread: no allocation per
+    /// solve, and `Factor` stays shareable).
+    static WORK: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+}
+
+impl Factor {
+    /// Factor `a` (lower triangle given). `what` names the matrix in the error.
+    pub fn new(a: &SparseColMat<usize, f64>, what: &'static str) -> Result<Self, ViaductError> {
+        let n = a.nrows();
+        let not_pd = || ViaductError::NotPositiveDefinite { what };
+        let symbolic = factorize_symbolic_cholesky(
+            a.symbolic(),
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            Default::default(),
+        )
+        .map_err(|_| ViaductError::InvalidStep("symbolic Cholesky analysis failed".into()))?;
+        let mut values = vec![0.0; symbolic.len_val()];
+        let par = faer::get_global_parallelism();
+        let mut buf =
+            MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+        symbolic
+            .factorize_numeric_llt(
+                &mut values,
+                a.as_ref(),
+                Side::Lower,
+                LltRegularization::default(),
+                par,
+                MemStack::new(&mut buf),
+                Default::default(),
+            )
+            .map_err(|_| not_pd())?;
+        let form = match symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) if n < u32::MAX as usize => {
+                let perm = symbolic.perm().map_or_else(
+                    || (0..n).collect(),
+                    |p| p.arrays().0.iter().map(|&i| i).collect(),
+                );
+                Form::Blocks(Blocks::new(perm, s.col_ptr(), s.row_idx(), &values))
+            }
+            _ => Form::Faer {
+                symbolic: Arc::new(symbolic),
+                values,
+            },
+        };
+        Ok(Self { n, form })
+    }
+
+    /// Solve A x = b in place (b → x).
+    pub fn solve_in_place(&self, b: &mut [f64]) {
+        self.solve_many_in_place(b, 1);
+    }
+
+    /// Solve for `k` right-hand sides stored column-major in `b`.
+    pub fn solve_many_in_place(&self, b: &mut [f64], k: usize) {
+        match &self.form {
+            Form::Blocks(f) => b.chunks_exact_mut(self.n).take(k).for_each(|x| f.solve(x)),
+            Form::Faer { symbolic, values } => {
+                let f = LltRef::new(symbolic, values);
+                let mut buf = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(k, Par::Seq));
+                f.solve_in_place_with_conj(
+                    Conj::No,
+                    MatMut::from_column_major_slice_mut(b, self.n, k),
+                    Par::Seq,
+                    MemStack::new(&mut buf),
+                );
+            }
+        }
+    }
+}
+
+impl Blocks {
+    /// Regroup a simplicial factor (CSC, diagonal first in each column).
+    fn new(perm: Vec<usize>, col_ptr: &[usize], row_idx: &[usize], values: &[f64]) -> Self {
+        let n = perm.len();
+        let column = |j: usize| {
+            let mut c: Vec<(usize, f64)> = (col_ptr[j]..col_ptr[j + 1])
+                .map(|p| (row_idx[p], values[p]))
+                .collect();
+            c.sort_unstable_by_key(|e| e.0);
+            c
+        };
+        let mut f = Blocks {
+            perm,
+            nodes: Vec::new(),
+            rows: Vec::new(),
+            vals: Vec::new(),
+        };
+        let mut j = 0;
+        while j < n {
+            let mut cols = vec![column(j)];
+            // Column j+1 joins while it is the previous column's pattern minus its top.
+            while j + cols.len() < n {
+                let last = &cols[cols.len() - 1];
+                let next = column(j + cols.len());
+                let same = last.len() == next.len() + 1
+                    && last[1..].iter().zip(&next).all(|(a, b)| a.0 == b.0);
+                if !same {
+                    break;
+                }
+                cols.push(next);
+            }
+            f.push_node(j, &cols);
+            j += cols.len();
+        }
+        f
+    }
+
+    /// Store columns `col..col + cols.len()` as one node.
+    fn push_node(&mut self, col: usize, cols: &[Vec<(usize, f64)>]) {
+        let k = cols.len();
+        let below = &cols[k - 1][1..];
+        let node = Node {
+            col,
+            k,
+            row_start: self.rows.len(),
+            r: below.len(),
+            val_start: self.vals.len(),
+        };
+        self.rows.extend(below.iter().map(|e| e.0 as u32));
+        // Dense triangle, column-major (entries above the diagonal stay zero).
+        let mut tri = vec![0.0; k * k];
+        for (c, column) in cols.iter().enumerate() {
+            for (i, e) in column[..k - c].iter().enumerate() {
+                tri[c * k + c + i] = e.1;
+            }
+        }
+        self.vals.extend(invert_lower(&tri, k));
+        // Rows below, row-major.
+        let start = self.vals.len();
+        self.vals.resize(start + below.len() * k, 0.0);
+        for (c, column) in cols.iter().enumerate() {
+            for (i, e) in column[k - c..].iter().enumerate() {
+                self.vals[start + i * k + c] = e.1;
+            }
+        }
+        self.nodes.push(node);
+    }
+
+    fn solve(&self, b: &mut [f64]) {
+        WORK.with_borrow_mut(|x| {
+            x.clear();
+            x.extend(self.perm.iter().map(|&i| b[i]));
+            self.forward(x);
+            self.backward(x);
+            for (&i, &v) in self.perm.iter().zip(x.iter()) {
+                b[i] = v;
+            }
+        });
+    }
+
+    /// L y = b in place.
+    fn forward(&self, x: &mut [f64]) {
+        for nd in &self.nodes {
+            match nd.k {
+                6 => self.forward_node::<6>(nd, x),
+                12 => self.forward_node::<12>(nd, x),
+                _ => self.forward_node_any(nd, x),
+            }
+        }
+    }
+
+    /// Lᵀ x = y in place.
+    fn backward(&self, x: &mut [f64]) {
+        for nd in self.nodes.iter().rev() {
+            match nd.k {
+                6 => self.backward_node::<6>(nd, x),
+                12 => self.backward_node::<12>(nd, x),
+                _ => self.backward_node_any(nd, x),
+            }
+        }
+    }
+
+    /// The node's inverse triangle, its rows below (row-major) and their indices.
+    fn parts(&self, nd: &Node) -> (&[f64], &[f64], &[u32]) {
+        let kk = nd.k * nd.k;
+        let v = &self.vals[nd.val_start..nd.val_start + kk + nd.r * nd.k];
+        let rows = &self.rows[nd.row_start..nd.row_start + nd.r];
+        (&v[..kk], &v[kk..], rows)
+    }
+
+    /// Forward step of one node of fixed width (the common 6-DOF node: unrolled).
+    fn forward_node<const K: usize>(&self, nd: &Node, x: &mut [f64]) {
+        let (inv, below, rows) = self.parts(nd);
+        let (head, tail) = x.split_at_mut(nd.col + K);
+        let xs: &mut [f64; K] = (&mut head[nd.col..]).try_into().unwrap();
+        let mut y = [0.0; K];
+        for (c, col) in inv.chunks_exact(K).enumerate() {
+            for i in c..K {
+                y[i] += col[i] * xs[c];
+            }
+        }
+        *xs = y;
+        let base = nd.col + K;
+        for (row, l) in rows.iter().zip(below.chunks_exact(K)) {
+            tail[*row as usize - base] -= dot::<K>(l.try_into().unwrap(), xs);
+        }
+    }
+
+    fn backward_node<const K: usize>(&self, nd: &Node, x: &mut [f64]) {
+        let (inv, below, rows) = self.parts(nd);
+        let (head, tail) = x.split_at_mut(nd.col + K);
+        let xs: &mut [f64; K] = (&mut head[nd.col..]).try_into().unwrap();
+        let base = nd.col + K;
+        let mut acc = [0.0; K];
+        for (row, l) in rows.iter().zip(below.chunks_exact(K)) {
+            let l: &[f64; K] = l.try_into().unwrap();
+            let t = tail[*row as usize - base];
+            for c in 0..K {
+                acc[c] += l[c] * t;
+            }
+        }
+        for c in 0..K {
+            acc[c] = xs[c] - acc[c];
+        }
+        for (c, col) in inv.chunks_exact(K).enumerate() {
+            xs[c] = dot::<K>(col.try_into().unwrap(), &acc);
+        }
+    }
+
+    fn forward_node_any(&self, nd: &Node, x: &mut [f64]) {
+        let (inv, below, rows) = self.parts(nd);
+        let k = nd.k;
+        let (head, tail) = x.split_at_mut(nd.col + k);
+        let xs = &mut head[nd.col..];
+        // y = T⁻¹ xs in place, last row first (row i reads only xs[..=i]).
+        for i in (0..k).rev() {
+            xs[i] = (0..=i).map(|c| inv[c * k + i] * xs[c]).sum();
+        }
+        let base = nd.col + k;
+        for (row, l) in rows.iter().zip(below.chunks_exact(k)) {
+            let d: f64 = l.iter().zip(xs.iter()).map(|(a, b)| a * b).sum();
+            tail[*row as usize - base] -= d;
+        }
+    }
+
+    fn backward_node_any(&self, nd: &Node, x: &mut [f64]) {
+        let (inv, below, rows) = self.parts(nd);
+        let k = nd.k;
+        let (head, tail) = x.split_at_mut(nd.col + k);
+        let xs = &mut head[nd.col..];
+        let base = nd.col + k;
+        for (row, l) in rows.iter().zip(below.chunks_exact(k)) {
+            let t = tail[*row as usize - base];
+            xs.iter_mut().zip(l).for_each(|(x, a)| *x -= a * t);
+        }
+        // x = T⁻ᵀ xs in place, first row first (row c reads only xs[c..]).
+        for c in 0..k {
+            let col = &inv[c * k..(c + 1) * k];
+            xs[c] = (c..k).map(|i| col[i] * xs[i]).sum();
+        }
+    }
+}
+
+/// a·b with two accumulators (half the dependency chain of one).
+#[inline(always)]
+fn dot<const K: usize>(a: &[f64; K], b: &[f64; K]) -> f64 {
+    let mut s = [0.0; 2];
+    for c in 0..K {
+        s[c % 2] += a[c] * b[c];
+    }
+    s[0] + s[1]
+}
+
+/// The inverse of a lower triangular k×k matrix (column-major, stored square).
+fn invert_lower(tri: &[f64], k: usize) -> Vec<f64> {
+    let mut inv = vec![0.0; k * k];
+    for c in 0..k {
+        // Column c of T⁻¹: T y = e_c by forward substitution.
+        let y = &mut inv[c * k..(c + 1) * k];
+        y[c] = 1.0;
+        for j in c..k {
+            let t = y[j] / tri[j * k + j];
+            y[j] = t;
+            for i in j + 1..k {
+                y[i] -= tri[j * k + i] * t;
+            }
+        }
+    }
+    inv
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::sparse::Triplet;
+
+    /// A banded SPD test matrix with some long-range couplings (so AMD has work to do).
+    fn spd(n: usize) -> (SparseColMat<usize, f64>, Vec<Vec<f64>>) {
+        let mut dense = vec![vec![0.0; n]; n];
+        for i in 0..n {
+            dense[i][i] = 10.0 + (i % 7) as f64;
+            for d in [1usize, 2, 5, 17] {
+                if i + d < n {
+                    let v = -1.0 + 0.1 * ((i * d) % 5) as f64;
+                    dense[i][i + d] = v;
+                    dense[i + d][i] = v;
+                }
+            }
+        }
+        let trip: Vec<_> = (0..n)
+            .flat_map(|c| (c..n).map(move |r| (r, c)))
+            .filter(|&(r, c)| dense[r][c] != 0.0)
+            .map(|(r, c)| Triplet::new(r, c, dense[r][c]))
+            .collect();
+        (
+            SparseColMat::try_new_from_triplets(n, n, &trip).unwrap(),
+            dense,
+        )
+    }
+
+    #[test]
+    fn block_solve_inverts_the_matrix_to_rounding() {
+        let n = 300;
+        let (a, dense) = spd(n);
+        let f = Factor::new(&a, "test").unwrap();
+        assert!(matches!(f.form, Form::Blocks(_)));
+        let b: Vec<f64> = (0..2 * n).map(|i| ((i * 7919) % 13) as f64 - 6.0).collect();
+        let mut x = b.clone();
+        f.solve_many_in_place(&mut x, 2);
+        for c in 0..2 {
+            let (x, b) = (&x[c * n..(c + 1) * n], &b[c * n..(c + 1) * n]);
+            let r = (0..n)
+                .map(|i| (0..n).map(|j| dense[i][j] * x[j]).sum::<f64>() - b[i])
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(r < 1e-12, "column {c}: residual {r:e}");
+        }
+    }
+
+    #[test]
+    fn indefinite_matrix_is_refused() {
+        let trip = [
+            Triplet::new(0, 0, 1.0),
+            Triplet::new(1, 0, 2.0),
+            Triplet::new(1, 1, 1.0),
+        ];
+        let a = SparseColMat::try_new_from_triplets(2, 2, &trip).unwrap();
+        assert!(matches!(
+            Factor::new(&a, "test"),
+            Err(ViaductError::NotPositiveDefinite { what: "test" })
+        ));
+    }
+}

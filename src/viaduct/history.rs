@@ -1,0 +1,237 @@
+//! The history part of the Newmark right-hand side, with one pass over M per step.
+//!
+//! r = M(a0 u + a2 v + a) + C(a1 u + v), and C = αM + βK + C_s (Rayleigh damping plus the
+//! bearing dashpots), so r = M(x + αy) + βKy + C_s y with x = a0 u + a2 v + a, y = a1 u + v.
+//! K needs no product: the step's last trial solved K_eff u = b, and
+//! K_eff = (1 + a1β)K + (a0 + a1α)M + a1 C_s, so K u = (b − (a0 + a1α)Mu − a1 C_s u)/(1 + a1β);
+//! K y then follows from Ky' = 2a1 Ku' − Ky (because v' = a1(u' − u) − v). One pass over
+//! M's indices and values, for Mz and Mu together, replaces the pass over M's and C's: half
+//! the memory traffic of the step's largest product. The recursion carries rounding
+//! without growth (its factor is −1), enters r scaled by βa1 ≈ 0.1, and is reset by an
+//! exact K product every [`EXACT_EVERY`] steps.
+
+use super::sparse::SymCsc;
+use super::stepper::Newmark;
+
+/// Steps between exact K y products.
+pub const EXACT_EVERY: usize = 500;
+
+/// Symmetric matrix in compressed rows with 32-bit indices (rows = columns).
+#[derive(Debug, Clone)]
+struct Compact {
+    ptr: Vec<u32>,
+    idx: Vec<u32>,
+    val: Vec<f64>,
+}
+
+impl Compact {
+    fn new(a: &SymCsc) -> Self {
+        Self {
+            ptr: a.col_ptr.iter().map(|&p| p as u32).collect(),
+            idx: a.rows.iter().map(|&r| r as u32).collect(),
+            val: a.vals.clone(),
+        }
+    }
+
+    /// Row r of (A u, A v, A w) in one pass over the row.
+    #[inline]
+    fn row3(&self, r: usize, [u, v, w]: [&[f64]; 3]) -> [f64; 3] {
+        let (a, b) = (self.ptr[r] as usize, self.ptr[r + 1] as usize);
+        let mut s = [0.0; 3];
+        for (&i, &m) in self.idx[a..b].iter().zip(&self.val[a..b]) {
+            let i = i as usize;
+            s[0] += m * u[i];
+            s[1] += m * v[i];
+            s[2] += m * w[i];
+        }
+        s
+    }
+}
+
+/// Forms r from the committed state.
+#[derive(Debug, Clone)]
+pub struct History {
+    m: Compact,
+    /// The dashpot matrix as (row, column, value) entries: a few bearings.
+    cs: Vec<(u32, u32, f64)>,
+    alpha: f64,
+    beta: f64,
+    /// K y of the committed state.
+    ky: Vec<f64>,
+    since_exact: usize,
+    /// C_s u and C_s y (zero off the dashpot rows), and y for the exact product.
+    work: [Vec<f64>; 3],
+}
+
+/// The per-row constants of the fused pass.
+struct Coefficients {
+    nm: Newmark,
+    alpha: f64,
+    beta: f64,
+}
+
+impl History {
+    pub fn new(m: &SymCsc, c_springs: &SymCsc, alpha: f64, beta: f64) -> Self {
+        let n = m.n;
+        let cs = (0..c_springs.n)
+            .flat_map(|c| (c_springs.col_ptr[c]..c_springs.col_ptr[c + 1]).map(move |p| (c, p)))
+            .filter(|&(_, p)| c_springs.vals[p] != 0.0)
+            .map(|(c, p)| (c_springs.rows[p] as u32, c as u32, c_springs.vals[p]))
+            .collect();
+        Self {
+            m: Compact::new(m),
+            cs,
+            alpha,
+            beta,
+            ky: vec![0.0; n],
+            since_exact: 0,
+            work: std::array::from_fn(|_| vec![0.0; n]),
+        }
+    }
+
+    /// r into `out` from the committed (u, v, a). `solved` is the right-hand side b of the
+    /// trial that produced u (its two parts: the first trial's and a later load change),
+    /// `None` when unknown (start, static state): then K y is a product with `k`.
+    pub(crate) fn form(
+        &mut self,
+        nm: &Newmark,
+        state: [&[f64]; 3],
+        solved: Option<(&[f64], Option<&[f64]>)>,
+        k: &SymCsc,
+        out: &mut [f64],
+    ) {
+        let [u, v, _] = state;
+        let [csu, csy, y] = &mut self.work;
+        for i in 0..u.len() {
+            y[i] = nm.a1 * u[i] + v[i];
+        }
+        dashpots(&self.cs, u, csu);
+        dashpots(&self.cs, y, csy);
+        let cf = Coefficients {
+            nm: *nm,
+            alpha: self.alpha,
+            beta: self.beta,
+        };
+        let solved = solved.filter(|_| self.since_exact < EXACT_EVERY);
+        if solved.is_none() {
+            k.mul_vec(y, &mut self.ky);
+            self.since_exact = 0;
+        } else {
+            self.since_exact += 1;
+        }
+        let n = u.len();
+        let m = &self.m;
+        let (csu, csy) = (&*csu, &*csy);
+        let rows = |first: usize, ky: &mut [f64], out: &mut [f64]| {
+            fused_rows(m, &cf, state, solved, [csu, csy], first, ky, out)
+        };
+        if m.idx.len() < 100_000 {
+            rows(0, &mut self.ky, out);
+            return;
+        }
+        let mid = m.ptr.partition_point(|&p| p < m.ptr[n] / 2).min(n);
+        let (k0, k1) = self.ky.split_at_mut(mid);
+        let (o0, o1) = out.split_at_mut(mid);
+        super::two_way::both(|| rows(0, k0, o0), || rows(mid, k1, o1));
+    }
+}
+
+/// Rows `first..first + out.len()` of r: M(x + αy) from one pass over each row of M
+/// (for u, v and a together), K y by the recursion when `solved` is given (else `ky` is
+/// already exact), the dashpots from their precomputed products.
+#[allow(clippy::too_many_arguments)]
+fn fused_rows(
+    m: &Compact,
+    cf: &Coefficients,
+    [u, v, a]: [&[f64]; 3],
+    solved: Option<(&[f64], Option<&[f64]>)>,
+    [csu, csy]: [&[f64]; 2],
+    first: usize,
+    ky: &mut [f64],
+    out: &mut [f64],
+) {
+    let nm = &cf.nm;
+    // z = x + αy = (a0 + αa1) u + (a2 + α) v + a.
+    let (cu, cv) = (nm.a0 + cf.alpha * nm.a1, nm.a2 + cf.alpha);
+    let scale = 1.0 / (1.0 + nm.a1 * cf.beta);
+    for (j, (o, kyj)) in out.iter_mut().zip(ky.iter_mut()).enumerate() {
+        let r = first + j;
+        let [mu, mv, ma] = m.row3(r, [u, v, a]);
+        if let Some((b, db)) = solved {
+            let br = b[r] + db.map_or(0.0, |d| d[r]);
+            let ku = (br - cu * mu - nm.a1 * csu[r]) * scale;
+            *kyj = 2.0 * nm.a1 * ku - *kyj;
+        }
+        *o = cu * mu + cv * mv + ma + cf.beta * *kyj + csy[r];
+    }
+}
+
+/// C_s x into `out` (zero elsewhere).
+fn dashpots(cs: &[(u32, u32, f64)], x: &[f64], out: &mut [f64]) {
+    for &(r, _, _) in cs {
+        out[r as usize] = 0.0;
+    }
+    for &(r, c, v) in cs {
+        out[r as usize] += v * x[c as usize];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::track::StraightAlignment;
+    use crate::viaduct::{Viaduct, ViaductSpec};
+
+    /// The history from the recursion against the textbook M(a0 u + a2 v + a) + C(a1 u + v),
+    /// over a forced run of 1200 steps (past two exact resets).
+    #[test]
+    fn recursion_gives_the_textbook_history() {
+        let route = StraightAlignment {
+            length: 2.0 * 24.768,
+            gauge: 2.24,
+        };
+        let v = Viaduct::build(&ViaductSpec::sml(2), &route).unwrap();
+        let n = v.n_dofs();
+        let nm = Newmark::new(3e-4);
+        let keff = SymCsc::combine(&[(&v.k, 1.0), (&v.c, nm.a1), (&v.m, nm.a0)]);
+        let factor = keff.cholesky("test").unwrap();
+        let mut hist = History::new(&v.m, &v.c_springs, v.alpha, v.beta);
+        let (mut u, mut vel, mut acc) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut r, mut b) = (vec![0.0; n], vec![0.0; n]);
+        hist.form(&nm, [&u, &vel, &acc], None, &v.k, &mut r);
+        let textbook = |u: &[f64], vel: &[f64], acc: &[f64]| {
+            let x: Vec<f64> = (0..n)
+                .map(|i| nm.a0 * u[i] + nm.a2 * vel[i] + acc[i])
+                .collect();
+            let y: Vec<f64> = (0..n).map(|i| nm.a1 * u[i] + vel[i]).collect();
+            let (mut mx, mut cy) = (vec![0.0; n], vec![0.0; n]);
+            v.m.mul_vec(&x, &mut mx);
+            v.c.mul_vec(&y, &mut cy);
+            (0..n).map(|i| mx[i] + cy[i]).collect::<Vec<f64>>()
+        };
+        let mut worst: f64 = 0.0;
+        for step in 0..1200 {
+            let t = step as f64 * 3e-4;
+            for i in 0..n {
+                let f = 1e3 * ((i % 17) as f64 - 8.0) * (40.0 * t + i as f64).sin();
+                b[i] = r[i] + if i % 5 == 0 { f } else { 0.0 };
+            }
+            let mut u1 = b.clone();
+            factor.solve_in_place(&mut u1);
+            for i in 0..n {
+                let (v1, a1) = nm.update(u[i], vel[i], acc[i], u1[i]);
+                (u[i], vel[i], acc[i]) = (u1[i], v1, a1);
+            }
+            hist.form(&nm, [&u, &vel, &acc], Some((&b, None)), &v.k, &mut r);
+            let exact = textbook(&u, &vel, &acc);
+            let peak = exact.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let diff = exact
+                .iter()
+                .zip(&r)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            worst = worst.max(diff / peak);
+        }
+        assert!(worst < 1e-10, "worst relative difference {worst:e}");
+    }
+}

@@ -1,0 +1,164 @@
+//! Two-way fork–join for the halves of the per-step viaduct work: the caller runs one
+//! half while a helper thread runs the other.
+//!
+//! A coupled step forks three or four times, for 50–150 µs each. A rayon scope parks its
+//! workers in between and wakes them through the kernel (~10 µs a fork, 10–15 % of a
+//! step), so the helper here spins on an atomic for a while after each job before it
+//! parks. Inside a rayon worker (a sweep already keeps every core busy with its own
+//! run), or while another thread holds the helper, both halves run on the caller.
+
+use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::{Mutex, OnceLock};
+use std::thread::Thread;
+use std::time::{Duration, Instant};
+
+const IDLE: u8 = 0;
+const POSTED: u8 = 1;
+const DONE: u8 = 2;
+const PANICKED: u8 = 3;
+
+/// How long the helper keeps spinning for the next job before it parks.
+const SPIN: Duration = Duration::from_micros(300);
+
+/// The job: a borrowed closure whose lifetime is erased (the caller waits for it).
+struct Job(*mut (dyn FnMut() + Send));
+// SAFETY: the pointee is `Send`, and only the helper touches it while it is posted.
+unsafe impl Send for Job {}
+
+struct Helper {
+    state: AtomicU8,
+    job: Mutex<Option<Job>>,
+    /// Held by the one caller using the helper.
+    user: Mutex<()>,
+    thread: Thread,
+}
+
+static HELPER: OnceLock<&'static Helper> = OnceLock::new();
+
+fn helper() -> &'static Helper {
+    HELPER.get_or_init(|| {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::Builder::new()
+            .name("guideway-two-way".into())
+            .spawn(move || {
+                let h: &'static Helper = Box::leak(Box::new(Helper {
+                    state: AtomicU8::new(IDLE),
+                    job: Mutex::new(None),
+                    user: Mutex::new(()),
+                    thread: std::thread::current(),
+                }));
+                tx.send(h).expect("the creator waits for the helper");
+                serve(h);
+            })
+            .ok()
+            .and_then(|_| rx.recv().ok())
+            .unwrap_or_else(|| {
+                // No thread: a helper that is never free (everything runs inline).
+                let h: &'static Helper = Box::leak(Box::new(Helper {
+                    state: AtomicU8::new(IDLE),
+                    job: Mutex::new(None),
+                    user: Mutex::new(()),
+                    thread: std::thread::current(),
+                }));
+                std::mem::forget(h.user.lock());
+                h
+            })
+    })
+}
+
+fn serve(h: &Helper) {
+    loop {
+        let since = Instant::now();
+        while h.state.load(Ordering::Acquire) != POSTED {
+            if since.elapsed() > SPIN {
+                std::thread::park_timeout(Duration::from_millis(50));
+            } else {
+                std::hint::spin_loop();
+            }
+        }
+        let job = h.job.lock().map(|mut j| j.take()).ok().flatten();
+        let ok = job.is_some_and(|Job(f)| {
+            // SAFETY: `both` keeps the closure alive until it sees DONE or PANICKED.
+            catch_unwind(AssertUnwindSafe(|| unsafe { (*f)() })).is_ok()
+        });
+        h.state
+            .store(if ok { DONE } else { PANICKED }, Ordering::Release);
+    }
+}
+
+/// Run `a` and `b`, in parallel when the helper is free.
+pub fn both<A: FnOnce() + Send, B: FnOnce() + Send>(a: A, b: B) {
+    let free = rayon::current_thread_index().is_none();
+    let h = helper();
+    let Some(_user) = h.user.try_lock().ok().filter(|_| free) else {
+        a();
+        b();
+        return;
+    };
+    let mut b = Some(b);
+    let mut run = move || {
+        if let Some(b) = b.take() {
+            b();
+        }
+    };
+    let f: &mut (dyn FnMut() + Send) = &mut run;
+    // SAFETY: the lifetime is erased only until this function has seen the job finish.
+    let f: *mut (dyn FnMut() + Send + 'static) = unsafe { std::mem::transmute(f) };
+    *h.job
+        .lock()
+        .expect("the helper never panics holding the job") = Some(Job(f));
+    h.state.store(POSTED, Ordering::Release);
+    h.thread.unpark();
+    let result = catch_unwind(AssertUnwindSafe(a));
+    let mut spins = 0u32;
+    let state = loop {
+        match h.state.load(Ordering::Acquire) {
+            s @ (DONE | PANICKED) => break s,
+            _ if spins < 1 << 20 => {
+                spins += 1;
+                std::hint::spin_loop();
+            }
+            _ => std::thread::yield_now(),
+        }
+    };
+    h.state.store(IDLE, Ordering::Release);
+    if let Err(p) = result {
+        resume_unwind(p);
+    }
+    assert!(state == DONE, "the helper half of a two-way job panicked");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_halves_run_and_see_their_borrows() {
+        let (mut x, mut y) = (vec![0u64; 1000], vec![0u64; 1000]);
+        for round in 0..200u64 {
+            both(
+                || x.iter_mut().for_each(|v| *v += round),
+                || y.iter_mut().for_each(|v| *v += 2 * round),
+            );
+        }
+        let s: u64 = (0..200).sum();
+        assert!(x.iter().all(|&v| v == s));
+        assert!(y.iter().all(|&v| v == 2 * s));
+    }
+
+    #[test]
+    fn many_callers_at_once_still_get_both_halves() {
+        std::thread::scope(|sc| {
+            for t in 0..4u64 {
+                sc.spawn(move || {
+                    for _ in 0..100 {
+                        let (mut a, mut b) = (0, 0);
+                        both(|| a = t + 1, || b = t + 2);
+                        assert_eq!((a, b), (t + 1, t + 2));
+                    }
+                });
+            }
+        });
+    }
+}

@@ -1,0 +1,232 @@
+//! Solves of the Newmark effective stiffness on windows along the viaduct.
+//!
+//! At coupled-run steps K_eff = K + (2/h) C + (4/h²) M is dominated by its mass term, so
+//! its inverse is local: a load's response decays by about two orders of magnitude per
+//! 3 m at h = 3e-4 s (waves travel about c·h/2 per decay length) and is at rounding level
+//! some 15 m away. The solution on a stretch of viaduct therefore depends only on the
+//! right-hand side within a margin around it, and the solve restricted to the stretch
+//! plus that margin (DOFs beyond held at zero) equals the global solve there to rounding.
+//! The margin is measured on the factored operator (probe loads at three places), not
+//! assumed; when it leaves windows no smaller than the whole, nothing is windowed.
+//!
+//! Two uses, both on two threads: the full solve as two overlapping halves, and the
+//! coupling corrections, whose loads lie under the train, on a window around the train.
+//! Each window's arithmetic is fixed, so the result does not depend on the thread count.
+
+use super::error::ViaductError;
+use super::factor::Factor;
+use super::sparse::SymCsc;
+use super::two_way;
+use faer::sparse::{SparseColMat, Triplet};
+use std::sync::Arc;
+
+/// A stretch `[lo, hi]` of the viaduct: its DOFs, the factor of K_eff restricted to them,
+/// and which of them it answers for (the stretch it was cut for, without the margin).
+#[derive(Debug)]
+pub struct Window {
+    key: (i64, i64),
+    dofs: Vec<usize>,
+    /// (local, global) index pairs of the DOFs this window answers for.
+    owned: Vec<(u32, u32)>,
+    factor: Factor,
+}
+
+/// Windowed solver of one K_eff.
+#[derive(Debug, Clone)]
+pub struct WindowSolver {
+    keff: Arc<SymCsc>,
+    /// Arc length of every DOF (m).
+    s: Vec<f64>,
+    /// Distance beyond which a load's response is below rounding (m).
+    pub margin: f64,
+    range: (f64, f64),
+    /// Split point of the full solve and its two halves.
+    halves: [Arc<Window>; 2],
+    /// Correction windows, most recently used first.
+    recent: Vec<Arc<Window>>,
+    /// Window bounds are snapped outward to this grid so that a moving train reuses them.
+    grid: f64,
+    work: [Vec<f64>; 2],
+}
+
+/// Response level, relative to the peak, that counts as rounding.
+const ROUNDING: f64 = 1e-15;
+/// Correction windows kept factored.
+const KEEP: usize = 6;
+
+impl WindowSolver {
+    /// `None` when windows would not be smaller than the whole (short viaducts, long
+    /// steps) or the DOFs have no positions.
+    pub fn new(keff: SymCsc, s: Vec<f64>, global: &Factor) -> Result<Option<Self>, ViaductError> {
+        let lo = s.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let margin = measured_margin(&s, global, (lo, hi));
+        let length = hi - lo;
+        if !(margin.is_finite() && 4.0 * margin < length) {
+            return Ok(None);
+        }
+        let keff = Arc::new(keff);
+        let mid = 0.5 * (lo + hi);
+        let grid = (0.5 * margin).max(1.0);
+        let half = |a: f64, b: f64| build(&keff, &s, (a, b), margin, (0, 0));
+        let halves = [
+            Arc::new(half(f64::NEG_INFINITY, mid)?),
+            Arc::new(half(mid, f64::INFINITY)?),
+        ];
+        Ok(Some(Self {
+            keff,
+            s,
+            margin,
+            range: (lo, hi),
+            halves,
+            recent: Vec::new(),
+            grid,
+            work: [Vec::new(), Vec::new()],
+        }))
+    }
+
+    /// x = K_eff⁻¹ b over the whole viaduct (two halves in parallel).
+    pub fn solve_full(&mut self, b: &[f64], x: &mut [f64]) {
+        let [h0, h1] = &self.halves;
+        let [w0, w1] = &mut self.work;
+        two_way::both(|| local_solve(h0, b, w0), || local_solve(h1, b, w1));
+        scatter(h0, w0, x);
+        scatter(h1, w1, x);
+    }
+
+    /// x = K_eff⁻¹ b for a right-hand side that is zero outside `[a, b]` (the stretch under
+    /// the train): x is written on the window around it and returned as its DOF lists
+    /// (x elsewhere is zero to rounding and left untouched).
+    pub fn solve_local(
+        &mut self,
+        (a, b_end): (f64, f64),
+        b: &[f64],
+        x: &mut [f64],
+    ) -> Result<[Arc<Window>; 2], ViaductError> {
+        let g = self.grid;
+        let lo = ((a - self.margin - self.range.0) / g).floor() as i64;
+        let hi = ((b_end + self.margin - self.range.0) / g).ceil() as i64;
+        let mid = (lo + hi) / 2;
+        let pair = [self.window((lo, mid))?, self.window((mid, hi))?];
+        let [w0, w1] = &mut self.work;
+        two_way::both(
+            || local_solve(&pair[0], b, w0),
+            || local_solve(&pair[1], b, w1),
+        );
+        scatter(&pair[0], w0, x);
+        scatter(&pair[1], w1, x);
+        Ok(pair)
+    }
+
+    /// The window answering for grid cells `key`, factored on first use.
+    fn window(&mut self, key: (i64, i64)) -> Result<Arc<Window>, ViaductError> {
+        if let Some(i) = self.recent.iter().position(|w| w.key == key) {
+            let w = self.recent.remove(i);
+            self.recent.insert(0, w.clone());
+            return Ok(w);
+        }
+        let at = |k: i64| self.range.0 + k as f64 * self.grid;
+        let w = Arc::new(build(
+            &self.keff,
+            &self.s,
+            (at(key.0), at(key.1)),
+            self.margin,
+            key,
+        )?);
+        self.recent.insert(0, w.clone());
+        self.recent.truncate(KEEP);
+        Ok(w)
+    }
+}
+
+impl Window {
+    /// Global indices of the DOFs this window answers for.
+    pub fn owned(&self) -> impl Iterator<Item = usize> + '_ {
+        self.owned.iter().map(|&(_, g)| g as usize)
+    }
+}
+
+/// Factor K_eff on `[a − margin, b + margin]`, answering for `[a, b)`.
+fn build(
+    keff: &SymCsc,
+    s: &[f64],
+    (a, b): (f64, f64),
+    margin: f64,
+    key: (i64, i64),
+) -> Result<Window, ViaductError> {
+    let dofs: Vec<usize> = (0..s.len())
+        .filter(|&i| s[i] >= a - margin && s[i] <= b + margin)
+        .collect();
+    let mut local = vec![u32::MAX; s.len()];
+    for (k, &i) in dofs.iter().enumerate() {
+        local[i] = k as u32;
+    }
+    let mut trip = Vec::new();
+    for (c, &i) in dofs.iter().enumerate() {
+        for p in keff.col_ptr[i]..keff.col_ptr[i + 1] {
+            let r = local[keff.rows[p]];
+            if r != u32::MAX && r as usize >= c {
+                trip.push(Triplet::new(r as usize, c, keff.vals[p]));
+            }
+        }
+    }
+    let n = dofs.len();
+    let m = SparseColMat::try_new_from_triplets(n, n, &trip)
+        .map_err(|_| ViaductError::InvalidStep("window matrix creation failed".into()))?;
+    let factor = Factor::new(&m, "the effective stiffness of a viaduct window")?;
+    let owned = dofs
+        .iter()
+        .enumerate()
+        .filter(|&(_, &i)| s[i] >= a && s[i] < b)
+        .map(|(k, &i)| (k as u32, i as u32))
+        .collect();
+    Ok(Window {
+        key,
+        dofs,
+        owned,
+        factor,
+    })
+}
+
+fn local_solve(w: &Window, b: &[f64], out: &mut Vec<f64>) {
+    out.clear();
+    out.extend(w.dofs.iter().map(|&i| b[i]));
+    w.factor.solve_in_place(out);
+}
+
+fn scatter(w: &Window, local: &[f64], x: &mut [f64]) {
+    for &(k, i) in &w.owned {
+        x[i as usize] = local[k as usize];
+    }
+}
+
+/// The distance (m) beyond which the response to loads on a 2 m stretch is below
+/// [`ROUNDING`] of its peak, over probes at a third, half and two thirds of the length,
+/// plus 2 m.
+fn measured_margin(s: &[f64], global: &Factor, (lo, hi): (f64, f64)) -> f64 {
+    let mut margin: f64 = 0.0;
+    for frac in [1.0 / 3.0, 0.5, 2.0 / 3.0] {
+        let s0 = lo + frac * (hi - lo);
+        let mut x: Vec<f64> = s
+            .iter()
+            .enumerate()
+            .map(|(i, &si)| {
+                if (si - s0).abs() <= 1.0 {
+                    ((i * 7919) % 13) as f64 - 6.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        global.solve_in_place(&mut x);
+        let peak = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let reach = s
+            .iter()
+            .zip(&x)
+            .filter(|(_, v)| v.abs() > ROUNDING * peak)
+            .map(|(&si, _)| ((si - s0).abs() - 1.0).max(0.0))
+            .fold(0.0f64, f64::max);
+        margin = margin.max(reach);
+    }
+    margin + 2.0
+}
