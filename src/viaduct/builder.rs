@@ -379,6 +379,7 @@ impl Build<'_> {
         let all = local_dof_rows(&self.map, e);
         let rows: [Vec<(usize, f64)>; 10] = std::array::from_fn(|k| all[ROW_DOFS[k]].clone());
         let (row_start, entries) = Carrier::pack_rows(&rows);
+        let folded = Carrier::fold_rows(&rows);
         Carrier {
             s0,
             s1,
@@ -391,6 +392,7 @@ impl Build<'_> {
             to_local: [[e2.dot(&ly), e2.dot(&nz)], [e3.dot(&ly), e3.dot(&nz)]],
             row_start,
             entries,
+            folded,
         }
     }
 

@@ -33,18 +33,86 @@ impl Compact {
         }
     }
 
-    /// Row r of (A u, A v, A w) in one pass over the row.
+    /// Row r of A applied to the interleaved (u, v, a, 0) of every DOF: one load of each
+    /// column's four values and a four-lane multiply-add per entry (the even and odd
+    /// entries summed apart, halving the chain of dependent additions).
     #[inline]
-    fn row3(&self, r: usize, [u, v, w]: [&[f64]; 3]) -> [f64; 3] {
+    fn row4(&self, r: usize, w: &[[f64; 4]]) -> [f64; 4] {
         let (a, b) = (self.ptr[r] as usize, self.ptr[r + 1] as usize);
-        let mut s = [0.0; 3];
-        for (&i, &m) in self.idx[a..b].iter().zip(&self.val[a..b]) {
-            let i = i as usize;
-            s[0] += m * u[i];
-            s[1] += m * v[i];
-            s[2] += m * w[i];
+        let (idx, val) = (&self.idx[a..b], &self.val[a..b]);
+        let mut s = [[0.0; 4]; 2];
+        for (ip, mp) in idx.chunks_exact(2).zip(val.chunks_exact(2)) {
+            for k in 0..2 {
+                let (x, m) = (&w[ip[k] as usize], mp[k]);
+                for l in 0..4 {
+                    s[k][l] += m * x[l];
+                }
+            }
         }
-        s
+        if idx.len() % 2 == 1 {
+            let (x, m) = (&w[idx[idx.len() - 1] as usize], val[val.len() - 1]);
+            for l in 0..4 {
+                s[0][l] += m * x[l];
+            }
+        }
+        std::array::from_fn(|l| s[0][l] + s[1][l])
+    }
+
+    /// [`Compact::row4`] with AVX2 fused multiply-adds (one 4-lane load and FMA per
+    /// entry). Its rounding differs from the portable path's, so a machine uses one path
+    /// throughout (chosen once, in [`History::new`]).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn row4_fma(&self, r: usize, w: &[[f64; 4]]) -> [f64; 4] {
+        use std::arch::x86_64::*;
+        let (a, b) = (self.ptr[r] as usize, self.ptr[r + 1] as usize);
+        let (idx, val) = (&self.idx[a..b], &self.val[a..b]);
+        let mut s0 = _mm256_setzero_pd();
+        let mut s1 = _mm256_setzero_pd();
+        let load = |i: u32| {
+            let x = &w[i as usize];
+            // SAFETY: `x` is four contiguous f64.
+            unsafe { _mm256_loadu_pd(x.as_ptr()) }
+        };
+        for (ip, mp) in idx.chunks_exact(2).zip(val.chunks_exact(2)) {
+            s0 = _mm256_fmadd_pd(_mm256_set1_pd(mp[0]), load(ip[0]), s0);
+            s1 = _mm256_fmadd_pd(_mm256_set1_pd(mp[1]), load(ip[1]), s1);
+        }
+        if idx.len() % 2 == 1 {
+            let k = idx.len() - 1;
+            s0 = _mm256_fmadd_pd(_mm256_set1_pd(val[k]), load(idx[k]), s0);
+        }
+        let mut out = [0.0; 4];
+        // SAFETY: `out` holds four f64.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), _mm256_add_pd(s0, s1)) };
+        out
+    }
+
+    /// Row r by the path this machine uses.
+    #[inline]
+    fn row(&self, r: usize, w: &[[f64; 4]], fma: bool) -> [f64; 4] {
+        #[cfg(target_arch = "x86_64")]
+        if fma {
+            // SAFETY: `fma` is true only when the CPU has AVX2 and FMA.
+            return unsafe { self.row4_fma(r, w) };
+        }
+        let _ = fma;
+        self.row4(r, w)
+    }
+}
+
+/// Whether this CPU runs [`Compact::row4_fma`].
+fn has_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
@@ -61,6 +129,9 @@ pub struct History {
     since_exact: usize,
     /// C_s u and C_s y (zero off the dashpot rows), and y for the exact product.
     work: [Vec<f64>; 3],
+    /// (u, v, a, 0) of every DOF, for the one-load-per-entry product.
+    interleaved: Vec<[f64; 4]>,
+    fma: bool,
 }
 
 /// The per-row constants of the fused pass.
@@ -68,6 +139,7 @@ struct Coefficients {
     nm: Newmark,
     alpha: f64,
     beta: f64,
+    fma: bool,
 }
 
 impl History {
@@ -86,6 +158,8 @@ impl History {
             ky: vec![0.0; n],
             since_exact: 0,
             work: std::array::from_fn(|_| vec![0.0; n]),
+            interleaved: vec![[0.0; 4]; n],
+            fma: has_fma(),
         }
     }
 
@@ -100,10 +174,11 @@ impl History {
         k: &SymCsc,
         out: &mut [f64],
     ) {
-        let [u, v, _] = state;
+        let [u, v, a] = state;
         let [csu, csy, y] = &mut self.work;
         for i in 0..u.len() {
             y[i] = nm.a1 * u[i] + v[i];
+            self.interleaved[i] = [u[i], v[i], a[i], 0.0];
         }
         dashpots(&self.cs, u, csu);
         dashpots(&self.cs, y, csy);
@@ -111,6 +186,7 @@ impl History {
             nm: *nm,
             alpha: self.alpha,
             beta: self.beta,
+            fma: self.fma,
         };
         let solved = solved.filter(|_| self.since_exact < EXACT_EVERY);
         if solved.is_none() {
@@ -119,22 +195,27 @@ impl History {
         } else {
             self.since_exact += 1;
         }
-        let n = u.len();
         let m = &self.m;
-        let (csu, csy) = (&*csu, &*csy);
+        let (csu, csy, w) = (&*csu, &*csy, &self.interleaved[..]);
         let rows = |first: usize, ky: &mut [f64], out: &mut [f64]| {
-            fused_rows(m, &cf, state, solved, [csu, csy], first, ky, out)
+            fused_rows(m, &cf, w, solved, [csu, csy], first, ky, out)
         };
         if m.idx.len() < 100_000 {
             rows(0, &mut self.ky, out);
             return;
         }
-        let mid = m.ptr.partition_point(|&p| p < m.ptr[n] / 2).min(n);
-        let (k0, k1) = self.ky.split_at_mut(mid);
-        let (o0, o1) = out.split_at_mut(mid);
-        super::two_way::both(|| rows(0, k0, o0), || rows(mid, k1, o1));
+        // Blocks of rows shared out as each thread finishes one.
+        let blocks = self
+            .ky
+            .chunks_mut(ROWS)
+            .zip(out.chunks_mut(ROWS))
+            .enumerate();
+        super::two_way::each(blocks, |(k, (ky, out))| rows(k * ROWS, ky, out));
     }
 }
+
+/// Rows per block of the shared-out history pass.
+const ROWS: usize = 512;
 
 /// Rows `first..first + out.len()` of r: M(x + αy) from one pass over each row of M
 /// (for u, v and a together), K y by the recursion when `solved` is given (else `ky` is
@@ -143,7 +224,7 @@ impl History {
 fn fused_rows(
     m: &Compact,
     cf: &Coefficients,
-    [u, v, a]: [&[f64]; 3],
+    w: &[[f64; 4]],
     solved: Option<(&[f64], Option<&[f64]>)>,
     [csu, csy]: [&[f64]; 2],
     first: usize,
@@ -156,7 +237,7 @@ fn fused_rows(
     let scale = 1.0 / (1.0 + nm.a1 * cf.beta);
     for (j, (o, kyj)) in out.iter_mut().zip(ky.iter_mut()).enumerate() {
         let r = first + j;
-        let [mu, mv, ma] = m.row3(r, [u, v, a]);
+        let [mu, mv, ma, _] = m.row(r, w, cf.fma);
         if let Some((b, db)) = solved {
             let br = b[r] + db.map_or(0.0, |d| d[r]);
             let ku = (br - cu * mu - nm.a1 * csu[r]) * scale;

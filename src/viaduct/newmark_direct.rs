@@ -67,7 +67,7 @@ pub struct DirectNewmark {
     windows: Option<WindowSolver>,
     /// This step's trials (none yet: `None`).
     solved: Option<Solved>,
-    /// Work vectors of the corrections: load change, displacement change.
+    /// Work vectors: the load change of a correction; the global solve's solution.
     df: Vec<f64>,
     du: Vec<f64>,
 }
@@ -143,27 +143,28 @@ impl DirectNewmark {
         for (p, l) in loads.iter().enumerate() {
             self.poles.add_load(p, l.fy, l.fz, &mut b);
         }
-        let mut u = std::mem::take(&mut self.trial.u);
+        let (nm, c, t) = (&self.nm, &self.committed, &mut self.trial);
+        let mut update = |i: usize, u1: f64| {
+            let (v1, a1) = nm.update(c.u[i], c.v[i], c.a[i], u1);
+            (t.u[i], t.v[i], t.a[i]) = (u1, v1, a1);
+        };
         match &mut self.windows {
-            Some(w) => w.solve_full(&b, &mut u),
+            Some(w) => w.solve_full(&b, update),
             None => {
-                u.clone_from(&b);
-                self.factor.solve_in_place(&mut u);
+                let mut x = std::mem::take(&mut self.du);
+                x.clone_from(&b);
+                self.factor.solve_in_place(&mut x);
+                x.iter().enumerate().for_each(|(i, &u1)| update(i, u1));
+                self.du = x;
             }
         }
-        let c = &self.committed;
-        let t = &mut self.trial;
-        for (i, &u1) in u.iter().enumerate() {
-            let (v1, a1) = self.nm.update(c.u[i], c.v[i], c.a[i], u1);
-            t.v[i] = v1;
-            t.a[i] = a1;
-        }
         let first_u = if self.windows.is_some() {
-            u.clone()
+            let mut u = self.solved.take().map(|s| s.u).unwrap_or_default();
+            u.clone_from(&self.trial.u);
+            u
         } else {
             Vec::new()
         };
-        t.u = u;
         self.solved = Some(Solved {
             b,
             loads: loads.to_vec(),
@@ -176,7 +177,7 @@ impl DirectNewmark {
     /// first trial's plus K_eff⁻¹ (load change), solved on the window around the train.
     fn correct(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
         let solved = self.solved.as_mut().expect("checked by the caller");
-        let (df, du) = (&mut self.df, &mut self.du);
+        let df = &mut self.df;
         df.iter_mut().for_each(|x| *x = 0.0);
         let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
         for (p, (l, l1)) in loads.iter().zip(&solved.loads).enumerate() {
@@ -190,14 +191,12 @@ impl DirectNewmark {
             return Ok(()); // no pole on the viaduct: the first trial stands
         }
         let w = self.windows.as_mut().expect("checked by the caller");
-        let pair = w.solve_local((a, b), df, du)?;
-        let (c, t) = (&self.committed, &mut self.trial);
-        for i in pair.iter().flat_map(|w| w.owned()) {
-            let u = solved.u[i] + du[i];
-            let (v, acc) = self.nm.update(c.u[i], c.v[i], c.a[i], u);
+        let (nm, c, t, u1) = (&self.nm, &self.committed, &mut self.trial, &solved.u);
+        w.solve_local((a, b), df, |i, du| {
+            let u = u1[i] + du;
+            let (v, acc) = nm.update(c.u[i], c.v[i], c.a[i], u);
             (t.u[i], t.v[i], t.a[i]) = (u, v, acc);
-        }
-        Ok(())
+        })
     }
 
     fn with_static(&self, rows: &ProbeRows, x: &[f64]) -> [f64; 6] {

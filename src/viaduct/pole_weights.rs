@@ -59,12 +59,14 @@ impl PoleWeights {
             if let Some(p) = via.locate(side, s) {
                 let c = &via.rails[side_index(side)].carriers[p.carrier];
                 let (cy, cz) = c.coefficients(p.xi);
-                for k in 0..ROW_DOFS.len() {
-                    if cy[k] == 0.0 && cz[k] == 0.0 {
-                        continue;
+                for (dof, f) in c.folded.iter() {
+                    let (mut wy, mut wz) = (0.0, 0.0);
+                    for k in 0..ROW_DOFS.len() {
+                        wy += f[k] * cy[k];
+                        wz += f[k] * cz[k];
                     }
-                    for &(dof, w) in c.row(k) {
-                        self.add(start, dof, w * cy[k], w * cz[k]);
+                    if wy != 0.0 || wz != 0.0 {
+                        self.weights.push(Weight { dof: *dof, wy, wz });
                     }
                 }
                 if let Some(su) = static_u {
@@ -73,17 +75,6 @@ impl PoleWeights {
             }
             self.ranges.push((start as u32, self.weights.len() as u32));
             self.static_disp.push(sd);
-        }
-    }
-
-    /// Accumulate into the pole's list (rows of one carrier share DOFs).
-    fn add(&mut self, start: usize, dof: usize, wy: f64, wz: f64) {
-        match self.weights[start..].iter_mut().find(|w| w.dof == dof) {
-            Some(w) => {
-                w.wy += wy;
-                w.wz += wz;
-            }
-            None => self.weights.push(Weight { dof, wy, wz }),
         }
     }
 

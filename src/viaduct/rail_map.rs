@@ -51,6 +51,9 @@ pub struct Carrier {
     /// one cache miss, not ten.
     pub row_start: [u32; 11],
     pub entries: Box<[(usize, f64)]>,
+    /// The same rows folded per reduced unknown: each distinct DOF with its coefficient in
+    /// each row, so that a pole's weights are ten products per DOF, without a search.
+    pub folded: Box<[(usize, [f64; 10])]>,
 }
 
 impl Carrier {
@@ -63,6 +66,24 @@ impl Carrier {
             start[k + 1] = entries.len() as u32;
         }
         (start, entries.into_boxed_slice())
+    }
+
+    /// The rows folded per reduced unknown (see [`Carrier::folded`]).
+    pub fn fold_rows(rows: &[Vec<(usize, f64)>; 10]) -> Box<[(usize, [f64; 10])]> {
+        let mut out: Vec<(usize, [f64; 10])> = Vec::new();
+        for (k, r) in rows.iter().enumerate() {
+            for &(dof, w) in r {
+                match out.iter_mut().find(|e| e.0 == dof) {
+                    Some(e) => e.1[k] += w,
+                    None => {
+                        let mut c = [0.0; 10];
+                        c[k] = w;
+                        out.push((dof, c));
+                    }
+                }
+            }
+        }
+        out.into_boxed_slice()
     }
 
     /// Expansion of ROW_DOFS[k].

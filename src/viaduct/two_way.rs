@@ -19,7 +19,7 @@ const DONE: u8 = 2;
 const PANICKED: u8 = 3;
 
 /// How long the helper keeps spinning for the next job before it parks.
-const SPIN: Duration = Duration::from_micros(300);
+const SPIN: Duration = Duration::from_millis(2);
 
 /// The job: a borrowed closure whose lifetime is erased (the caller waits for it).
 struct Job(*mut (dyn FnMut() + Send));
@@ -70,8 +70,11 @@ fn helper() -> &'static Helper {
 fn serve(h: &Helper) {
     loop {
         let since = Instant::now();
+        let mut spins = 0u32;
         while h.state.load(Ordering::Acquire) != POSTED {
-            if since.elapsed() > SPIN {
+            spins = spins.wrapping_add(1);
+            // The clock is read now and then: reading it is dearer than the spin.
+            if spins % 1024 == 0 && since.elapsed() > SPIN {
                 std::thread::park_timeout(Duration::from_millis(50));
             } else {
                 std::hint::spin_loop();
@@ -129,6 +132,20 @@ pub fn both<A: FnOnce() + Send, B: FnOnce() + Send>(a: A, b: B) {
     assert!(state == DONE, "the helper half of a two-way job panicked");
 }
 
+/// Apply `f` to every item, the caller and the helper each taking the next item as they
+/// finish one, so that neither waits on a fixed half that happened to be slower.
+pub fn each<T: Send>(items: impl Iterator<Item = T> + Send, f: impl Fn(T) + Sync) {
+    let queue = Mutex::new(items);
+    let work = || loop {
+        let next = queue.lock().map(|mut q| q.next()).unwrap_or(None);
+        match next {
+            Some(item) => f(item),
+            None => break,
+        }
+    };
+    both(work, work);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -145,6 +162,18 @@ mod tests {
         let s: u64 = (0..200).sum();
         assert!(x.iter().all(|&v| v == s));
         assert!(y.iter().all(|&v| v == 2 * s));
+    }
+
+    #[test]
+    fn each_item_is_taken_once() {
+        let mut out = vec![0u64; 1000];
+        each(out.chunks_mut(7).enumerate(), |(k, c)| {
+            c.iter_mut().for_each(|v| *v += k as u64 + 1)
+        });
+        assert!(out
+            .iter()
+            .enumerate()
+            .all(|(i, &v)| v == (i / 7) as u64 + 1));
     }
 
     #[test]

@@ -23,7 +23,7 @@ use std::sync::Arc;
 /// A stretch `[lo, hi]` of the viaduct: its DOFs, the factor of K_eff restricted to them,
 /// and which of them it answers for (the stretch it was cut for, without the margin).
 #[derive(Debug)]
-pub struct Window {
+struct Window {
     key: (i64, i64),
     dofs: Vec<usize>,
     /// (local, global) index pairs of the DOFs this window answers for.
@@ -66,7 +66,7 @@ impl WindowSolver {
             return Ok(None);
         }
         let keff = Arc::new(keff);
-        let mid = 0.5 * (lo + hi);
+        let mid = balanced_split(&keff, &s);
         let grid = (0.5 * margin).max(1.0);
         let half = |a: f64, b: f64| build(&keff, &s, (a, b), margin, (0, 0));
         let halves = [
@@ -85,24 +85,24 @@ impl WindowSolver {
         }))
     }
 
-    /// x = K_eff⁻¹ b over the whole viaduct (two halves in parallel).
-    pub fn solve_full(&mut self, b: &[f64], x: &mut [f64]) {
+    /// x = K_eff⁻¹ b over the whole viaduct (two halves in parallel), handed to `visit`
+    /// as (DOF, x) once for every DOF.
+    pub fn solve_full(&mut self, b: &[f64], visit: impl FnMut(usize, f64)) {
         let [h0, h1] = &self.halves;
         let [w0, w1] = &mut self.work;
         two_way::both(|| local_solve(h0, b, w0), || local_solve(h1, b, w1));
-        scatter(h0, w0, x);
-        scatter(h1, w1, x);
+        visit_owned([h0, h1], [w0, w1], visit);
     }
 
     /// x = K_eff⁻¹ b for a right-hand side that is zero outside `[a, b]` (the stretch under
-    /// the train): x is written on the window around it and returned as its DOF lists
-    /// (x elsewhere is zero to rounding and left untouched).
+    /// the train), handed to `visit` as (DOF, x) for the DOFs of the window around it (x
+    /// elsewhere is zero to rounding).
     pub fn solve_local(
         &mut self,
         (a, b_end): (f64, f64),
         b: &[f64],
-        x: &mut [f64],
-    ) -> Result<[Arc<Window>; 2], ViaductError> {
+        visit: impl FnMut(usize, f64),
+    ) -> Result<(), ViaductError> {
         let g = self.grid;
         let lo = ((a - self.margin - self.range.0) / g).floor() as i64;
         let hi = ((b_end + self.margin - self.range.0) / g).ceil() as i64;
@@ -113,9 +113,8 @@ impl WindowSolver {
             || local_solve(&pair[0], b, w0),
             || local_solve(&pair[1], b, w1),
         );
-        scatter(&pair[0], w0, x);
-        scatter(&pair[1], w1, x);
-        Ok(pair)
+        visit_owned([&pair[0], &pair[1]], [w0, w1], visit);
+        Ok(())
     }
 
     /// The window answering for grid cells `key`, factored on first use.
@@ -136,13 +135,6 @@ impl WindowSolver {
         self.recent.insert(0, w.clone());
         self.recent.truncate(KEEP);
         Ok(w)
-    }
-}
-
-impl Window {
-    /// Global indices of the DOFs this window answers for.
-    pub fn owned(&self) -> impl Iterator<Item = usize> + '_ {
-        self.owned.iter().map(|&(_, g)| g as usize)
     }
 }
 
@@ -188,15 +180,35 @@ fn build(
     })
 }
 
+/// The arc length that halves the non-zeros of K_eff (a proxy for the factor's), so that
+/// the two halves of the full solve take about as long.
+fn balanced_split(keff: &SymCsc, s: &[f64]) -> f64 {
+    let mut rows: Vec<(f64, usize)> = (0..s.len())
+        .map(|i| (s[i], keff.col_ptr[i + 1] - keff.col_ptr[i]))
+        .collect();
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let total: usize = rows.iter().map(|r| r.1).sum();
+    let mut acc = 0;
+    for (si, nnz) in rows {
+        acc += nnz;
+        if 2 * acc >= total {
+            return si;
+        }
+    }
+    0.0
+}
+
 fn local_solve(w: &Window, b: &[f64], out: &mut Vec<f64>) {
     out.clear();
     out.extend(w.dofs.iter().map(|&i| b[i]));
     w.factor.solve_in_place(out);
 }
 
-fn scatter(w: &Window, local: &[f64], x: &mut [f64]) {
-    for &(k, i) in &w.owned {
-        x[i as usize] = local[k as usize];
+fn visit_owned(windows: [&Window; 2], local: [&[f64]; 2], mut visit: impl FnMut(usize, f64)) {
+    for (w, x) in windows.into_iter().zip(local) {
+        for &(k, i) in &w.owned {
+            visit(i as usize, x[k as usize]);
+        }
     }
 }
 
