@@ -176,12 +176,15 @@ impl History {
     ) {
         let [u, v, a] = state;
         let [csu, csy, y] = &mut self.work;
-        for i in 0..u.len() {
-            y[i] = nm.a1 * u[i] + v[i];
-            self.interleaved[i] = [u[i], v[i], a[i], 0.0];
-        }
-        dashpots(&self.cs, u, csu);
-        dashpots(&self.cs, y, csy);
+        let blocks = self.interleaved.chunks_mut(ROWS).enumerate();
+        super::two_way::each(blocks, |(k, w)| {
+            for (j, x) in w.iter_mut().enumerate() {
+                let i = k * ROWS + j;
+                *x = [u[i], v[i], a[i], 0.0];
+            }
+        });
+        dashpots(&self.cs, |c| u[c], csu);
+        dashpots(&self.cs, |c| nm.a1 * u[c] + v[c], csy);
         let cf = Coefficients {
             nm: *nm,
             alpha: self.alpha,
@@ -190,6 +193,9 @@ impl History {
         };
         let solved = solved.filter(|_| self.since_exact < EXACT_EVERY);
         if solved.is_none() {
+            y.iter_mut()
+                .enumerate()
+                .for_each(|(i, y)| *y = nm.a1 * u[i] + v[i]);
             k.mul_vec(y, &mut self.ky);
             self.since_exact = 0;
         } else {
@@ -247,13 +253,13 @@ fn fused_rows(
     }
 }
 
-/// C_s x into `out` (zero elsewhere).
-fn dashpots(cs: &[(u32, u32, f64)], x: &[f64], out: &mut [f64]) {
+/// C_s x into `out` (zero elsewhere), x given by its entries.
+fn dashpots(cs: &[(u32, u32, f64)], x: impl Fn(usize) -> f64, out: &mut [f64]) {
     for &(r, _, _) in cs {
         out[r as usize] = 0.0;
     }
     for &(r, c, v) in cs {
-        out[r as usize] += v * x[c as usize];
+        out[r as usize] += v * x(c as usize);
     }
 }
 

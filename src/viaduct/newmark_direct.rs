@@ -64,6 +64,8 @@ pub struct DirectNewmark {
     static_u: Option<Vec<f64>>,
     time: f64,
     poles: PoleWeights,
+    /// The pole positions the weights are rebuilt for (kept: no allocation per step).
+    points: Vec<(Side, f64)>,
     windows: Option<WindowSolver>,
     /// This step's trials (none yet: `None`).
     solved: Option<Solved>,
@@ -100,6 +102,7 @@ impl DirectNewmark {
             static_u,
             time: 0.0,
             poles: PoleWeights::default(),
+            points: Vec::new(),
             windows,
             solved: None,
             df: vec![0.0; n],
@@ -199,6 +202,15 @@ impl DirectNewmark {
         })
     }
 
+    /// The state reads see: the step's last trial, or the committed state before one.
+    fn current(&self) -> &State {
+        if self.solved.is_some() {
+            &self.trial
+        } else {
+            &self.committed
+        }
+    }
+
     fn with_static(&self, rows: &ProbeRows, x: &[f64]) -> [f64; 6] {
         let mut d = rows.eval(x);
         if let Some(su) = &self.static_u {
@@ -221,8 +233,9 @@ impl Stepper for DirectNewmark {
     fn trial(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
         if !self.poles.matches(loads.iter().map(|l| (l.side, l.s))) {
             let su = self.static_u.as_deref();
-            self.poles
-                .rebuild(&self.viaduct, su, loads.iter().map(|l| (l.side, l.s)));
+            self.points.clear();
+            self.points.extend(loads.iter().map(|l| (l.side, l.s)));
+            self.poles.rebuild(&self.viaduct, su, &self.points);
         }
         let same_step = self
             .solved
@@ -238,8 +251,9 @@ impl Stepper for DirectNewmark {
     }
 
     fn commit(&mut self) {
+        // The old committed state becomes the next trial's buffer: every first trial
+        // writes all of it, and reads go to `current()` meanwhile.
         std::mem::swap(&mut self.committed, &mut self.trial);
-        self.trial.clone_from(&self.committed);
         self.time += self.nm.h;
         self.form_history();
         self.solved = None;
@@ -259,7 +273,8 @@ impl Stepper for DirectNewmark {
         let Some(p) = self.viaduct.locate(side, s) else {
             return RailState::default();
         };
-        let mut disp = self.viaduct.rail_value(side, p, &self.trial.u);
+        let now = self.current();
+        let mut disp = self.viaduct.rail_value(side, p, &now.u);
         if let Some(su) = &self.static_u {
             let d0 = self.viaduct.rail_value(side, p, su);
             disp[0] += d0[0];
@@ -267,7 +282,7 @@ impl Stepper for DirectNewmark {
         }
         RailState {
             disp,
-            vel: self.viaduct.rail_value(side, p, &self.trial.v),
+            vel: self.viaduct.rail_value(side, p, &now.v),
         }
     }
 
@@ -277,11 +292,12 @@ impl Stepper for DirectNewmark {
             out.extend(points.iter().map(|&(side, s)| self.rail_state(side, s)));
             return;
         }
+        let now = self.current();
         out.extend((0..self.poles.len()).map(|p| {
             if !self.poles.located(p) {
                 return RailState::default();
             }
-            let [mut disp, vel] = self.poles.values(p, &self.trial.u, &self.trial.v);
+            let [mut disp, vel] = self.poles.values(p, &now.u, &now.v);
             if self.static_u.is_some() {
                 let d0 = self.poles.static_disp(p);
                 disp[0] += d0[0];
@@ -293,9 +309,9 @@ impl Stepper for DirectNewmark {
 
     fn probe(&self, rows: &ProbeRows) -> ProbeState {
         ProbeState {
-            disp: self.with_static(rows, &self.trial.u),
-            vel: rows.eval(&self.trial.v),
-            acc: rows.eval(&self.trial.a),
+            disp: self.with_static(rows, &self.current().u),
+            vel: rows.eval(&self.current().v),
+            acc: rows.eval(&self.current().a),
         }
     }
 }

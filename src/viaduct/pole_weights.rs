@@ -41,18 +41,29 @@ impl PoleWeights {
             })
     }
 
-    /// Rebuild for new pole positions; `static_u` is the self-weight displacement.
-    pub fn rebuild(
-        &mut self,
-        via: &Viaduct,
-        static_u: Option<&[f64]>,
-        points: impl Iterator<Item = (Side, f64)>,
-    ) {
+    /// Rebuild for new pole positions; `static_u` is the self-weight displacement. The
+    /// two halves of the train are built in parallel and joined.
+    pub fn rebuild(&mut self, via: &Viaduct, static_u: Option<&[f64]>, points: &[(Side, f64)]) {
+        let (lo, hi) = points.split_at(points.len() / 2);
+        let mut second = PoleWeights::default();
+        super::two_way::both(
+            || self.build(via, static_u, lo),
+            || second.build(via, static_u, hi),
+        );
+        let offset = self.weights.len() as u32;
+        self.key.extend_from_slice(&second.key);
+        self.ranges
+            .extend(second.ranges.iter().map(|&(a, b)| (a + offset, b + offset)));
+        self.weights.extend_from_slice(&second.weights);
+        self.static_disp.extend_from_slice(&second.static_disp);
+    }
+
+    fn build(&mut self, via: &Viaduct, static_u: Option<&[f64]>, points: &[(Side, f64)]) {
         self.key.clear();
         self.ranges.clear();
         self.weights.clear();
         self.static_disp.clear();
-        for (side, s) in points {
+        for &(side, s) in points {
             self.key.push((side, s));
             let start = self.weights.len();
             let mut sd = [0.0; 2];
