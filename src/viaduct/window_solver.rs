@@ -46,6 +46,9 @@ pub struct WindowSolver {
     recent: Vec<Arc<Window>>,
     /// Window bounds are snapped outward to this grid so that a moving train reuses them.
     grid: f64,
+    /// Non-zeros of K_eff in the grid cells up to each cell (cumulative), to split a
+    /// correction's stretch into halves of equal work.
+    cells: Vec<usize>,
     work: [Vec<f64>; 2],
 }
 
@@ -73,6 +76,7 @@ impl WindowSolver {
             Arc::new(half(f64::NEG_INFINITY, mid)?),
             Arc::new(half(mid, f64::INFINITY)?),
         ];
+        let cells = cumulative_cells(&keff, &s, lo, grid);
         Ok(Some(Self {
             keff,
             s,
@@ -81,6 +85,7 @@ impl WindowSolver {
             halves,
             recent: Vec::new(),
             grid,
+            cells,
             work: [Vec::new(), Vec::new()],
         }))
     }
@@ -106,7 +111,7 @@ impl WindowSolver {
         let g = self.grid;
         let lo = ((a - self.margin - self.range.0) / g).floor() as i64;
         let hi = ((b_end + self.margin - self.range.0) / g).ceil() as i64;
-        let mid = (lo + hi) / 2;
+        let mid = self.balanced_cell(lo, hi);
         let pair = [self.window((lo, mid))?, self.window((mid, hi))?];
         let [w0, w1] = &mut self.work;
         two_way::both(
@@ -115,6 +120,15 @@ impl WindowSolver {
         );
         visit_owned([&pair[0], &pair[1]], [w0, w1], visit);
         Ok(())
+    }
+
+    /// The cell between `lo` and `hi` that halves the work of the stretch between them.
+    fn balanced_cell(&self, lo: i64, hi: i64) -> i64 {
+        let at = |k: i64| self.cells[k.clamp(0, self.cells.len() as i64 - 1) as usize];
+        let half = (at(lo) + at(hi)) / 2;
+        (lo + 1..hi)
+            .find(|&k| at(k) >= half)
+            .unwrap_or((lo + hi) / 2)
     }
 
     /// The window answering for grid cells `key`, factored on first use.
@@ -196,6 +210,25 @@ fn balanced_split(keff: &SymCsc, s: &[f64]) -> f64 {
         }
     }
     0.0
+}
+
+/// Cumulative non-zeros of K_eff by grid cell from `lo`: entry k counts the rows of
+/// cells below k.
+fn cumulative_cells(keff: &SymCsc, s: &[f64], lo: f64, grid: f64) -> Vec<usize> {
+    let cell = |x: f64| ((x - lo) / grid).floor().max(0.0) as usize;
+    let n_cells = s.iter().map(|&x| cell(x)).max().unwrap_or(0) + 2;
+    let mut per = vec![0usize; n_cells];
+    for (i, &x) in s.iter().enumerate() {
+        per[cell(x)] += keff.col_ptr[i + 1] - keff.col_ptr[i];
+    }
+    let mut acc = 0;
+    let mut out = Vec::with_capacity(n_cells + 1);
+    out.push(0);
+    for p in per {
+        acc += p;
+        out.push(acc);
+    }
+    out
 }
 
 fn local_solve(w: &Window, b: &[f64], out: &mut Vec<f64>) {
