@@ -4,7 +4,8 @@
 //! Layers (each uses only those below it):
 //! - physics core: [`track`], [`viaduct`], [`train`], [`sim`], [`analysis`], with
 //!   [`channel`] (the one way results leave the solver) and [`run_control`]
-//!   (cancellation and progress hooks). It knows nothing of the language or terminals.
+//!   (cancellation and progress hooks), [`two_way`] (the per-step fork–join). It knows
+//!   nothing of the language or terminals.
 //! - [`model`]: what a user defines, as plain serde data with provenance.
 //! - [`lang`]: the command language (nom parser, units, diagnostics).
 //! - [`output`]: SVG plots, CSV, atomic file writes.
@@ -20,4 +21,5 @@ pub mod session;
 pub mod sim;
 pub mod track;
 pub mod train;
+pub mod two_way;
 pub mod viaduct;

@@ -290,11 +290,18 @@ impl Simulation {
     fn fill_irregularity(&mut self) {
         match &self.irregularity {
             Some(f) => {
-                for (p, pole) in self.train.poles.iter().enumerate() {
-                    let (side, s) = self.points[p];
-                    let [_, dy, dz] = pole.direction;
-                    self.irr[p] = f.rail_along(side, s, dy, dz);
-                }
+                // The two halves of the train in parallel (a few µs each).
+                let (poles, points) = (&self.train.poles, &self.points);
+                let fill = |first: usize, irr: &mut [f64]| {
+                    for (j, x) in irr.iter_mut().enumerate() {
+                        let (side, s) = points[first + j];
+                        let [_, dy, dz] = poles[first + j].direction;
+                        *x = f.rail_along(side, s, dy, dz);
+                    }
+                };
+                let mid = self.irr.len() / 2;
+                let (lo, hi) = self.irr.split_at_mut(mid);
+                crate::two_way::both(|| fill(0, lo), || fill(mid, hi));
             }
             None => self.irr.iter_mut().for_each(|x| *x = 0.0),
         }

@@ -139,7 +139,9 @@ impl Blocks {
             let mut c: Vec<(usize, f64)> = (col_ptr[j]..col_ptr[j + 1])
                 .map(|p| (row_idx[p], values[p]))
                 .collect();
-            c.sort_unstable_by_key(|e| e.0);
+            if !c.is_sorted_by_key(|e| e.0) {
+                c.sort_unstable_by_key(|e| e.0);
+            }
             c
         };
         let mut f = Blocks {

@@ -177,7 +177,7 @@ impl History {
         let [u, v, a] = state;
         let [csu, csy, y] = &mut self.work;
         let blocks = self.interleaved.chunks_mut(ROWS).enumerate();
-        super::two_way::each(blocks, |(k, w)| {
+        crate::two_way::each(blocks, |(k, w)| {
             for (j, x) in w.iter_mut().enumerate() {
                 let i = k * ROWS + j;
                 *x = [u[i], v[i], a[i], 0.0];
@@ -216,7 +216,7 @@ impl History {
             .chunks_mut(ROWS)
             .zip(out.chunks_mut(ROWS))
             .enumerate();
-        super::two_way::each(blocks, |(k, (ky, out))| rows(k * ROWS, ky, out));
+        crate::two_way::each(blocks, |(k, (ky, out))| rows(k * ROWS, ky, out));
     }
 }
 

@@ -89,7 +89,6 @@ pub mod structure;
 pub mod sturm;
 pub mod substructure;
 pub mod timoshenko;
-pub mod two_way;
 pub mod window_solver;
 
 pub use damping::DampingSpec;

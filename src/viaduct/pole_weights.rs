@@ -46,7 +46,7 @@ impl PoleWeights {
     pub fn rebuild(&mut self, via: &Viaduct, static_u: Option<&[f64]>, points: &[(Side, f64)]) {
         let (lo, hi) = points.split_at(points.len() / 2);
         let mut second = PoleWeights::default();
-        super::two_way::both(
+        crate::two_way::both(
             || self.build(via, static_u, lo),
             || second.build(via, static_u, hi),
         );

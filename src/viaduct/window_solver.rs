@@ -16,7 +16,7 @@
 use super::error::ViaductError;
 use super::factor::Factor;
 use super::sparse::SymCsc;
-use super::two_way;
+use crate::two_way;
 use faer::sparse::{SparseColMat, Triplet};
 use std::sync::Arc;
 

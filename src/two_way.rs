@@ -1,7 +1,8 @@
-//! Two-way fork–join for the halves of the per-step viaduct work: the caller runs one
-//! half while a helper thread runs the other.
+//! Two-way fork–join for the halves of the per-step work of a coupled run (viaduct
+//! solves, history, pole weights, irregularities): the caller runs one half while a
+//! helper thread runs the other.
 //!
-//! A coupled step forks three or four times, for 50–150 µs each. A rayon scope parks its
+//! A coupled step forks several times, for 5–150 µs each. A rayon scope parks its
 //! workers in between and wakes them through the kernel (~10 µs a fork, 10–15 % of a
 //! step), so the helper here spins on an atomic for a while after each job before it
 //! parks. Inside a rayon worker (a sweep already keeps every core busy with its own
