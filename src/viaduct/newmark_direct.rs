@@ -147,17 +147,19 @@ impl DirectNewmark {
             self.poles.add_load(p, l.fy, l.fz, &mut b);
         }
         let (nm, c, t) = (&self.nm, &self.committed, &mut self.trial);
-        let mut update = |i: usize, u1: f64| {
+        let state = |i: usize, u1: f64| {
             let (v1, a1) = nm.update(c.u[i], c.v[i], c.a[i], u1);
-            (t.u[i], t.v[i], t.a[i]) = (u1, v1, a1);
+            [u1, v1, a1]
         };
         match &mut self.windows {
-            Some(w) => w.solve_full(&b, update),
+            Some(w) => w.solve_full(&b, [&mut t.u, &mut t.v, &mut t.a], state),
             None => {
                 let mut x = std::mem::take(&mut self.du);
                 x.clone_from(&b);
                 self.factor.solve_in_place(&mut x);
-                x.iter().enumerate().for_each(|(i, &u1)| update(i, u1));
+                for (i, &u1) in x.iter().enumerate() {
+                    [t.u[i], t.v[i], t.a[i]] = state(i, u1);
+                }
                 self.du = x;
             }
         }
@@ -195,11 +197,12 @@ impl DirectNewmark {
         }
         let w = self.windows.as_mut().expect("checked by the caller");
         let (nm, c, t, u1) = (&self.nm, &self.committed, &mut self.trial, &solved.u);
-        w.solve_local((a, b), df, |i, du| {
+        let state = |i: usize, du: f64| {
             let u = u1[i] + du;
             let (v, acc) = nm.update(c.u[i], c.v[i], c.a[i], u);
-            (t.u[i], t.v[i], t.a[i]) = (u, v, acc);
-        })
+            [u, v, acc]
+        };
+        w.solve_local((a, b), df, [&mut t.u, &mut t.v, &mut t.a], state)
     }
 
     /// The state reads see: the step's last trial, or the committed state before one.

@@ -18,6 +18,7 @@ use super::factor::Factor;
 use super::sparse::SymCsc;
 use crate::two_way;
 use faer::sparse::{SparseColMat, Triplet};
+use std::marker::PhantomData;
 use std::sync::Arc;
 
 /// A stretch `[lo, hi]` of the viaduct: its DOFs, the factor of K_eff restricted to them,
@@ -90,23 +91,27 @@ impl WindowSolver {
         }))
     }
 
-    /// x = K_eff⁻¹ b over the whole viaduct (two halves in parallel), handed to `visit`
-    /// as (DOF, x) once for every DOF.
-    pub fn solve_full(&mut self, b: &[f64], visit: impl FnMut(usize, f64)) {
+    /// x = K_eff⁻¹ b over the whole viaduct, two halves in parallel; each thread writes
+    /// `f(i, x_i)` into the three `out` vectors for the DOFs its half answers for.
+    pub fn solve_full(&mut self, b: &[f64], out: [&mut [f64]; 3], f: impl StateOf) {
         let [h0, h1] = &self.halves;
         let [w0, w1] = &mut self.work;
-        two_way::both(|| local_solve(h0, b, w0), || local_solve(h1, b, w1));
-        visit_owned([h0, h1], [w0, w1], visit);
+        let out = Outputs::new(out, self.s.len());
+        two_way::both(
+            || solve_into(h0, b, w0, &out, &f),
+            || solve_into(h1, b, w1, &out, &f),
+        );
     }
 
     /// x = K_eff⁻¹ b for a right-hand side that is zero outside `[a, b]` (the stretch under
-    /// the train), handed to `visit` as (DOF, x) for the DOFs of the window around it (x
-    /// elsewhere is zero to rounding).
+    /// the train), written as `f(i, x_i)` into `out` for the DOFs of the window around it
+    /// (x elsewhere is zero to rounding; `out` is left as it was there).
     pub fn solve_local(
         &mut self,
         (a, b_end): (f64, f64),
         b: &[f64],
-        visit: impl FnMut(usize, f64),
+        out: [&mut [f64]; 3],
+        f: impl StateOf,
     ) -> Result<(), ViaductError> {
         let g = self.grid;
         let lo = ((a - self.margin - self.range.0) / g).floor() as i64;
@@ -114,11 +119,11 @@ impl WindowSolver {
         let mid = self.balanced_cell(lo, hi);
         let pair = [self.window((lo, mid))?, self.window((mid, hi))?];
         let [w0, w1] = &mut self.work;
+        let out = Outputs::new(out, self.s.len());
         two_way::both(
-            || local_solve(&pair[0], b, w0),
-            || local_solve(&pair[1], b, w1),
+            || solve_into(&pair[0], b, w0, &out, &f),
+            || solve_into(&pair[1], b, w1, &out, &f),
         );
-        visit_owned([&pair[0], &pair[1]], [w0, w1], visit);
         Ok(())
     }
 
@@ -231,17 +236,49 @@ fn cumulative_cells(keff: &SymCsc, s: &[f64], lo: f64, grid: f64) -> Vec<usize> 
     out
 }
 
-fn local_solve(w: &Window, b: &[f64], out: &mut Vec<f64>) {
-    out.clear();
-    out.extend(w.dofs.iter().map(|&i| b[i]));
-    w.factor.solve_in_place(out);
+/// What the solves write per DOF from its solved value: (u, v, a) of the trial state.
+pub trait StateOf: Fn(usize, f64) -> [f64; 3] + Sync {}
+impl<F: Fn(usize, f64) -> [f64; 3] + Sync> StateOf for F {}
+
+/// Three output vectors written by the two threads of a fork, each at the DOFs its window
+/// answers for. Those sets are disjoint by construction (the halves split at one arc
+/// length, a correction pair at one grid line), so no element is written twice and
+/// nothing reads the vectors during the fork.
+struct Outputs<'a> {
+    ptr: [*mut f64; 3],
+    len: usize,
+    _borrow: PhantomData<&'a mut [f64]>,
 }
 
-fn visit_owned(windows: [&Window; 2], local: [&[f64]; 2], mut visit: impl FnMut(usize, f64)) {
-    for (w, x) in windows.into_iter().zip(local) {
-        for &(k, i) in &w.owned {
-            visit(i as usize, x[k as usize]);
+// SAFETY: the two threads write disjoint elements (see the type's comment).
+unsafe impl Sync for Outputs<'_> {}
+
+impl<'a> Outputs<'a> {
+    fn new(out: [&'a mut [f64]; 3], len: usize) -> Self {
+        assert!(out.iter().all(|o| o.len() == len), "one entry per DOF");
+        Self {
+            ptr: out.map(|o| o.as_mut_ptr()),
+            len,
+            _borrow: PhantomData,
         }
+    }
+
+    fn write(&self, i: usize, vals: [f64; 3]) {
+        assert!(i < self.len);
+        for (p, v) in self.ptr.iter().zip(vals) {
+            // SAFETY: in bounds (checked), and no other thread writes element i.
+            unsafe { *p.add(i) = v };
+        }
+    }
+}
+
+/// Solve on window `w` and write its DOFs.
+fn solve_into(w: &Window, b: &[f64], local: &mut Vec<f64>, out: &Outputs, f: &impl StateOf) {
+    local.clear();
+    local.extend(w.dofs.iter().map(|&i| b[i]));
+    w.factor.solve_in_place(local);
+    for &(k, i) in &w.owned {
+        out.write(i as usize, f(i as usize, local[k as usize]));
     }
 }
 
