@@ -229,3 +229,23 @@ fn examples_are_listed_and_the_compiled_in_scripts_match_the_files() {
     let err = s.run_script("example 10", "t.gw", &mut |_| {}).unwrap_err();
     assert!(err.message.contains("1..9"), "{err}");
 }
+
+/// A malformed probe is refused where it is written (not at the later run), and a list
+/// with one bad name adds none of them.
+#[test]
+fn bad_probe_is_refused_on_its_own_line_and_adds_nothing() {
+    let mut s = Session::new();
+    run(&mut s, "preset sml\nprobe car[1].az");
+    let before = s.state.model.probes.clone();
+    let mut out = Vec::new();
+    let line = "probe girder[2].mid.uz rail.left.at(200).uz";
+    match s.execute(line, &mut out) {
+        Err(guideway::session::Fail::Cmd(e)) => {
+            assert!(e.message.contains("expects a length"), "{e:?}");
+            let span = e.span.expect("located");
+            assert_eq!(&line[span.start..span.end], "rail.left.at(200).uz");
+        }
+        other => panic!("expected an error, got {other:?}"),
+    }
+    assert_eq!(s.state.model.probes, before);
+}

@@ -322,6 +322,15 @@ pub fn probe(
             }
         }
         _ => {
+            // Every name is checked before any is added: a bad one changes nothing, and
+            // its error points here rather than at the later run.
+            for v in &args.values {
+                let text = channel_text(v)?;
+                super::run::parse_channel(&text).map_err(|e| CommandError {
+                    span: Some(v.span),
+                    ..e
+                })?;
+            }
             for v in &args.values {
                 let text = channel_text(v)?;
                 if !probes.iter().any(|p| p.channel == text) {

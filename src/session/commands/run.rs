@@ -93,7 +93,7 @@ fn channel_defs(
 }
 
 /// A channel name → path segments with numeric indices.
-fn parse_channel(name: &str) -> Result<Vec<PathSeg>, CommandError> {
+pub(super) fn parse_channel(name: &str) -> Result<Vec<PathSeg>, CommandError> {
     let v = parse_value(name)
         .map_err(|e| CommandError::new(format!("bad channel '{name}': {}", e.message)))?;
     let Value::Path(p) = v.node else {
