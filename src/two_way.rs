@@ -75,7 +75,7 @@ fn serve(h: &Helper) {
         while h.state.load(Ordering::Acquire) != POSTED {
             spins = spins.wrapping_add(1);
             // The clock is read now and then: reading it is dearer than the spin.
-            if spins % 1024 == 0 && since.elapsed() > SPIN {
+            if spins.is_multiple_of(1024) && since.elapsed() > SPIN {
                 std::thread::park_timeout(Duration::from_millis(50));
             } else {
                 std::hint::spin_loop();

@@ -96,7 +96,7 @@ impl Factor {
             SymbolicCholeskyRaw::Simplicial(s) if n < u32::MAX as usize => {
                 let perm = symbolic.perm().map_or_else(
                     || (0..n).collect(),
-                    |p| p.arrays().0.iter().map(|&i| i).collect(),
+                    |p| p.arrays().0.to_vec(),
                 );
                 Form::Blocks(Blocks::new(perm, s.col_ptr(), s.row_idx(), &values))
             }
