@@ -94,10 +94,9 @@ impl Factor {
             .map_err(|_| not_pd())?;
         let form = match symbolic.raw() {
             SymbolicCholeskyRaw::Simplicial(s) if n < u32::MAX as usize => {
-                let perm = symbolic.perm().map_or_else(
-                    || (0..n).collect(),
-                    |p| p.arrays().0.to_vec(),
-                );
+                let perm = symbolic
+                    .perm()
+                    .map_or_else(|| (0..n).collect(), |p| p.arrays().0.to_vec());
                 Form::Blocks(Blocks::new(perm, s.col_ptr(), s.row_idx(), &values))
             }
             _ => Form::Faer {
