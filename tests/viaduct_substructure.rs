@@ -1,8 +1,11 @@
 //! The substructured viaduct stepper (span-wise Craig–Bampton with residual flexibility)
 //! against the direct Newmark integration of the same model under a moving train of
-//! pole loads; convergence with the cut-off; the static correction; the reduction cache.
+//! pole loads, on straight, circular and transition spans; convergence with the cut-off;
+//! the static correction; the reduction cache.
 
-use guideway::track::{Side, StraightAlignment};
+use guideway::track::{
+    Cant, CurveState, Route, RouteSpec, Side, StraightAlignment, TransitionForm,
+};
 use guideway::viaduct::shell::BoxSection;
 use guideway::viaduct::substructure::cache::cache_stats;
 use guideway::viaduct::substructure::stepper::{SubstructureOptions, SubstructureStepper};
@@ -122,19 +125,14 @@ fn beam_probes(v: &Viaduct) -> Vec<ProbeRows> {
     ]
 }
 
-#[test]
-fn beam_viaduct_matches_direct() {
-    // Three SML spans (beam girder, rail units on brackets, elastic bearings, 10 m piers)
-    // under 40 pole pairs at 430 km/h: the interface is the bearings and piers.
-    let v = beam_viaduct(3);
-    let probes = beam_probes(&v);
+/// The substructured stepper against the direct one on `v` (three spans) under 40 pole
+/// pairs at 430 km/h; returns the span lists of its reductions.
+fn matches_direct(v: &Arc<Viaduct>, name: &str) -> Vec<Vec<usize>> {
+    let probes = beam_probes(v);
     let mut d = DirectNewmark::new(v.clone(), StepOptions::new(DT)).unwrap();
     let reference = run(&mut d, &probes, 3, 40);
-    let mut s = substructured(&v, 1500.0, true);
-    // The three spans are identical: one reduction serves them all.
+    let mut s = substructured(v, 1500.0, true);
     let reds = s.reductions();
-    assert_eq!(reds.len(), 1, "one reduction for three identical spans");
-    assert_eq!(reds[0].1, vec![0, 1, 2]);
     let out = run(&mut s, &probes, 3, 40);
     let (eu, er) = (
         rel_err(&out[0][0], &reference[0][0]),
@@ -150,18 +148,73 @@ fn beam_viaduct_matches_direct() {
         rel_err(&out[2][0], &reference[2][0]),
         rel_err(&out[2][1], &reference[2][1]),
     );
-    eprintln!("beam: rail under a pole: uz {ep:.2e}, rate {ev:.2e}");
-    assert!(ep < 1e-3, "rail uz under the pole within 0.1 %: {ep:e}");
-    assert!(ev < 0.05, "rail uz rate under the pole within 5 %: {ev:e}");
-    eprintln!("beam: modes {} interface {}; uz {eu:.2e} rail {er:.2e} az<1kHz {ea:.2e} (raw {ea_raw:.2e}); peaks uz {:.4e} az {:.3}",
+    eprintln!("{name}: rail under a pole: uz {ep:.2e}, rate {ev:.2e}");
+    assert!(
+        ep < 1e-3,
+        "{name}: rail uz under the pole within 0.1 %: {ep:e}"
+    );
+    assert!(
+        ev < 0.05,
+        "{name}: rail uz rate under the pole within 5 %: {ev:e}"
+    );
+    eprintln!("{name}: modes {} interface {}; uz {eu:.2e} rail {er:.2e} az<1kHz {ea:.2e} (raw {ea_raw:.2e}); peaks uz {:.4e} az {:.3}",
         reds[0].0.stats.modes, s.interface_len(), peak(&reference[0][0]), peak(&reference[0][1]));
-    assert!(peak(&reference[0][0]) > 1e-3, "the span deflects");
+    assert!(peak(&reference[0][0]) > 1e-3, "{name}: the span deflects");
     assert!(
         eu < 1e-3,
-        "girder uz history within 0.1 % of the direct peak: {eu:e}"
+        "{name}: girder uz history within 0.1 % of the direct peak: {eu:e}"
     );
-    assert!(er < 1e-2, "rail uz history within 1 %: {er:e}");
-    assert!(ea < 0.05, "girder az below 1 kHz within 5 %: {ea:e}");
+    assert!(er < 1e-2, "{name}: rail uz history within 1 %: {er:e}");
+    assert!(
+        ea < 0.05,
+        "{name}: girder az below 1 kHz within 5 %: {ea:e}"
+    );
+    reds.into_iter().map(|r| r.1).collect()
+}
+
+#[test]
+fn beam_viaduct_matches_direct() {
+    // Three SML spans (beam girder, rail units on brackets, elastic bearings, 10 m piers):
+    // the interface is the bearings and piers. The spans are identical: one reduction
+    // serves them all.
+    let spans = matches_direct(&beam_viaduct(3), "beam");
+    assert_eq!(
+        spans,
+        vec![vec![0, 1, 2]],
+        "one reduction for three identical spans"
+    );
+}
+
+#[test]
+fn curved_beam_viaduct_matches_direct() {
+    // The same spans on the SML circle (R = 3300 m, 12° cant): node frames turn with the
+    // curve and roll with the cant. Constant curvature keeps the spans identical up to a
+    // rigid motion, so one reduction still serves them all.
+    let spec = RouteSpec::new(2.24).circular(3.0 * L, 3300.0, Cant::degrees(12.0));
+    let route = Route::build(&spec).unwrap();
+    let v = Arc::new(Viaduct::build(&ViaductSpec::sml(3), &route).unwrap());
+    let spans = matches_direct(&v, "curved beam");
+    assert_eq!(
+        spans,
+        vec![vec![0, 1, 2]],
+        "one reduction on a constant curve"
+    );
+}
+
+#[test]
+fn transition_beam_viaduct_matches_direct() {
+    // Three spans on a sinusoidal transition to the SML circle (curvature and cant change
+    // along each): the spans differ, so each gets its own reduction.
+    let end = CurveState::radius(3300.0, Cant::degrees(12.0));
+    let spec = RouteSpec::new(2.24).transition(3.0 * L, TransitionForm::Sinusoid, end);
+    let route = Route::build(&spec).unwrap();
+    let v = Arc::new(Viaduct::build(&ViaductSpec::sml(3), &route).unwrap());
+    let spans = matches_direct(&v, "transition beam");
+    assert_eq!(
+        spans,
+        vec![vec![0], vec![1], vec![2]],
+        "three distinct spans"
+    );
 }
 
 #[test]
