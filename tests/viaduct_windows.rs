@@ -10,6 +10,7 @@ use guideway::viaduct::rail_map::RailLoad;
 use guideway::viaduct::stepper::{StepOptions, Stepper};
 use guideway::viaduct::{Viaduct, ViaductSpec};
 use std::sync::Arc;
+mod common;
 
 const L: f64 = 24.768;
 const DT: f64 = 3e-4;
@@ -102,5 +103,38 @@ fn windowed_solves_equal_the_global_solve_on_the_transition_viaduct() {
             worst <= 1e-9 * peak,
             "{name}: differs by {worst:e} of a peak {peak:e}"
         );
+    }
+}
+
+/// `viaduct … windows=off` through the session: the coupled SML study (train on the
+/// spans) gives the same printed numbers (six digits) with the windowed and the global
+/// solve.
+#[test]
+fn windows_off_gives_the_same_coupled_run() {
+    use guideway::session::Session;
+    let study = |windows: &str| {
+        let mut s = Session::new();
+        common::run(
+            &mut s,
+            &format!(
+                "preset sml\nset V windows={windows}\nset T start=250 m\n\
+                 probe girder[3].mid.uz girder[3].mid.az rail.left.at(200 m).uz car[2].az\n\
+                 run for 0.03 s\n\
+                 print max abs girder[3].mid.uz\nprint max abs girder[3].mid.az\n\
+                 print max abs rail.left.at(200 m).uz\nprint max abs car[2].az"
+            ),
+        )
+    };
+    let (on, off) = (study("on"), study("off"));
+    let quantities = [
+        "max abs girder[3].mid.uz",
+        "max abs girder[3].mid.az",
+        "max abs rail.left.at(200 m).uz",
+        "max abs car[2].az",
+    ];
+    for q in quantities {
+        let (a, b) = (common::value(&on, q), common::value(&off, q));
+        assert!(a != 0.0, "{q}: no motion");
+        assert_eq!(a, b, "{q}: windowed {a} vs global {b}");
     }
 }

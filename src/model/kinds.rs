@@ -505,6 +505,7 @@ const VIADUCT_KEYS: &[KeySpec] = &[
     int("elements", 4, 1, 64, "girder elements per functional unit (mesh density)"),
     num("cutoff", F, "Hz", Def::None, 1.0, INF, "modal cut-off frequency: global modes for method=modal (default 1000 Hz), fixed-interface span modes for method=substructure (default 1500 Hz)"),
     choice("method", &["direct", "modal", "substructure"], Def::Word("direct"), "time integration: direct implicit Newmark (sparse Cholesky, factored once; the default, except for girder=shell left at the default), modal superposition with static correction, or substructure (span-wise Craig-Bampton: each span's modes with its interface held up to the cut-off plus the static correction of the rest at the rail DOFs, spans coupled through bearings and piers; identical spans share one reduction, cached for the session; the default for girder=shell, about 20x faster than direct there)"),
+    choice("windows", &["on", "off"], Def::Word("on"), "method=direct on a long viaduct: solve on windows along it, the first solve of a step as two overlapping halves and the coupling corrections around the train, both on two threads (the effective stiffness's inverse is local: equal to the global solve to rounding, with a margin measured when the run starts); off: one global solve per trial, to compare"),
 ];
 
 const ROUTE_KEYS: &[KeySpec] = &[

@@ -152,7 +152,8 @@ pub fn stepper(
     dt: f64,
     scheme: crate::sim::Scheme,
 ) -> Result<Box<dyn Stepper>, CommandError> {
-    let step = StepOptions::new(dt);
+    let mut step = StepOptions::new(dt);
+    step.windows = o.word("windows").as_deref() != Some("off");
     if scheme == crate::sim::Scheme::Explicit {
         let cd = crate::viaduct::central_difference::CentralDifference::new(v, step)
             .map_err(|e| err(o, e))?;
