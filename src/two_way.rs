@@ -37,18 +37,23 @@ struct Helper {
 
 static HELPER: OnceLock<&'static Helper> = OnceLock::new();
 
+/// A helper for the current thread, living as long as the process.
+fn leaked_helper() -> &'static Helper {
+    Box::leak(Box::new(Helper {
+        state: AtomicU8::new(IDLE),
+        job: Mutex::new(None),
+        user: Mutex::new(()),
+        thread: std::thread::current(),
+    }))
+}
+
 fn helper() -> &'static Helper {
     HELPER.get_or_init(|| {
         let (tx, rx) = std::sync::mpsc::channel();
         std::thread::Builder::new()
             .name("guideway-two-way".into())
             .spawn(move || {
-                let h: &'static Helper = Box::leak(Box::new(Helper {
-                    state: AtomicU8::new(IDLE),
-                    job: Mutex::new(None),
-                    user: Mutex::new(()),
-                    thread: std::thread::current(),
-                }));
+                let h = leaked_helper();
                 tx.send(h).expect("the creator waits for the helper");
                 serve(h);
             })
@@ -56,12 +61,7 @@ fn helper() -> &'static Helper {
             .and_then(|_| rx.recv().ok())
             .unwrap_or_else(|| {
                 // No thread: a helper that is never free (everything runs inline).
-                let h: &'static Helper = Box::leak(Box::new(Helper {
-                    state: AtomicU8::new(IDLE),
-                    job: Mutex::new(None),
-                    user: Mutex::new(()),
-                    thread: std::thread::current(),
-                }));
+                let h = leaked_helper();
                 std::mem::forget(h.user.lock());
                 h
             })

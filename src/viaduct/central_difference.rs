@@ -155,13 +155,8 @@ impl Stepper for CentralDifference {
     }
 
     fn rail_state(&self, side: Side, s: f64) -> RailState {
-        let Some(p) = self.viaduct.locate(side, s) else {
-            return RailState::default();
-        };
-        RailState {
-            disp: self.viaduct.rail_value(side, p, &self.trial.u),
-            vel: self.viaduct.rail_value(side, p, &self.trial.v),
-        }
+        self.viaduct
+            .rail_motion(side, s, [&self.trial.u, &self.trial.v], None)
     }
 
     fn probe(&self, rows: &ProbeRows) -> ProbeState {

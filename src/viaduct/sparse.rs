@@ -154,7 +154,8 @@ impl SymCsc {
         (0..self.n).map(|i| self.get(i, i)).collect()
     }
 
-    fn to_faer(&self) -> Result<SparseColMat<usize, f64>, ViaductError> {
+    /// The lower triangle as a faer matrix (what its factorisations read).
+    pub(crate) fn lower_faer(&self) -> Result<SparseColMat<usize, f64>, ViaductError> {
         let trip: Vec<Triplet<usize, usize, f64>> = (0..self.n)
             .flat_map(|c| (self.col_ptr[c]..self.col_ptr[c + 1]).map(move |k| (c, k)))
             .filter(|&(c, k)| self.rows[k] >= c)
@@ -166,6 +167,6 @@ impl SymCsc {
 
     /// Sparse Cholesky factor, reusable for any number of solves.
     pub fn cholesky(&self, what: &'static str) -> Result<Factor, ViaductError> {
-        Factor::new(&self.to_faer()?, what)
+        Factor::new(&self.lower_faer()?, what)
     }
 }

@@ -4,7 +4,7 @@
 use super::dofs::DofMap;
 use super::error::ViaductError;
 use super::frame_element::FrameElement;
-use super::rail_map::{Carrier, RailLine, RailLoad, RailPoint, ROW_DOFS};
+use super::rail_map::{Carrier, RailLine, RailLoad, RailPoint, RailState, ROW_DOFS};
 use super::shell::{DeckGrid, ShellElement};
 use super::sparse::SymCsc;
 use super::spec::ViaductSpec;
@@ -158,6 +158,31 @@ impl Viaduct {
             out[1] += cz[k] * d;
         }
         out
+    }
+
+    /// Rail motion at arc `s` of `side` for displacement `u` and velocity `v`, plus the
+    /// static displacement `static_u` when the motion is reported about self-weight (zero
+    /// off the modelled spans: a rigid rail).
+    pub fn rail_motion(
+        &self,
+        side: Side,
+        s: f64,
+        [u, v]: [&[f64]; 2],
+        static_u: Option<&[f64]>,
+    ) -> RailState {
+        let Some(p) = self.locate(side, s) else {
+            return RailState::default();
+        };
+        let mut disp = self.rail_value(side, p, u);
+        if let Some(su) = static_u {
+            let d0 = self.rail_value(side, p, su);
+            disp[0] += d0[0];
+            disp[1] += d0[1];
+        }
+        RailState {
+            disp,
+            vel: self.rail_value(side, p, v),
+        }
     }
 
     /// Static response K u = f (reduced DOFs) to rail loads, with the self-weight if asked.

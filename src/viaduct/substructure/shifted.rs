@@ -11,20 +11,9 @@ use faer::sparse::linalg::cholesky::supernodal::SupernodalLdltRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::SparseColMat;
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
-
-/// The lower triangle of a (both-triangle) [`SymCsc`] as a faer matrix.
-fn lower(a: &SymCsc) -> Result<SparseColMat<usize, f64>, ViaductError> {
-    let trip: Vec<Triplet<usize, usize, f64>> = (0..a.n)
-        .flat_map(|c| (a.col_ptr[c]..a.col_ptr[c + 1]).map(move |k| (c, k)))
-        .filter(|&(c, k)| a.rows[k] >= c)
-        .map(|(c, k)| Triplet::new(a.rows[k], c, a.vals[k]))
-        .collect();
-    SparseColMat::try_new_from_triplets(a.n, a.n, &trip)
-        .map_err(|_| ViaductError::InvalidStep("sparse matrix creation failed".into()))
-}
 
 /// The pencil (K, M) of one substructure with its shared symbolic factorisation and the
 /// values of K and M on the lower triangle of their union pattern (so a shift costs one
@@ -53,9 +42,9 @@ impl<'a> Pencil<'a> {
     pub fn new(k: &'a SymCsc, m: &'a SymCsc) -> Result<Self, ViaductError> {
         // `combine` keeps every entry of either matrix (zero sums included), so the three
         // share one pattern.
-        let a = lower(&SymCsc::combine(&[(k, 1.0), (m, 1.0)]))?;
-        let kl = lower(&SymCsc::combine(&[(k, 1.0), (m, 0.0)]))?;
-        let ml = lower(&SymCsc::combine(&[(k, 0.0), (m, 1.0)]))?;
+        let a = SymCsc::combine(&[(k, 1.0), (m, 1.0)]).lower_faer()?;
+        let kl = SymCsc::combine(&[(k, 1.0), (m, 0.0)]).lower_faer()?;
+        let ml = SymCsc::combine(&[(k, 0.0), (m, 1.0)]).lower_faer()?;
         if kl.compute_nnz() != a.compute_nnz() || ml.compute_nnz() != a.compute_nnz() {
             return Err(ViaductError::InvalidStep(
                 "inconsistent sparsity patterns of K and M".into(),

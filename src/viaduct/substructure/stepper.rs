@@ -698,19 +698,8 @@ impl Stepper for SubstructureStepper {
     }
 
     fn rail_state(&self, side: Side, s: f64) -> RailState {
-        let Some(p) = self.viaduct.locate(side, s) else {
-            return RailState::default();
-        };
-        let mut disp = self.viaduct.rail_value(side, p, &self.xu);
-        if let Some(su) = &self.static_u {
-            let d0 = self.viaduct.rail_value(side, p, su);
-            disp[0] += d0[0];
-            disp[1] += d0[1];
-        }
-        RailState {
-            disp,
-            vel: self.viaduct.rail_value(side, p, &self.xv),
-        }
+        self.viaduct
+            .rail_motion(side, s, [&self.xu, &self.xv], self.static_u.as_deref())
     }
 
     fn rail_states(&self, points: &[(Side, f64)], out: &mut Vec<RailState>) {
