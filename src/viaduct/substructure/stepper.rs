@@ -501,14 +501,18 @@ impl SubstructureStepper {
         let span_group = &self.span_group;
         for (gi, g) in self.groups.iter().enumerate() {
             let (nr, m, k) = (g.red.phi_r.nrows(), g.red.phi_r.ncols(), g.spans.len());
-            let gm: Vec<f64> = if forces {
-                g.spans
-                    .iter()
-                    .flat_map(|&s| self.committed[s].g.iter().copied())
+            // Only the loaded spans have modal forces (the others' dot products are 0).
+            let loaded: Vec<usize> = if forces {
+                (0..g.spans.len())
+                    .filter(|&c| self.committed[g.spans[c]].g.iter().any(|&x| x != 0.0))
                     .collect()
             } else {
                 Vec::new()
             };
+            let gm: Vec<f64> = loaded
+                .iter()
+                .flat_map(|&c| self.committed[g.spans[c]].g.iter().copied())
+                .collect();
             // The modes in two halves, one per core, each with its own part of p.
             let mid = m / 2;
             let (mut lo, mut hi) = (Vec::with_capacity(k), Vec::with_capacity(k));
@@ -538,6 +542,7 @@ impl SubstructureStepper {
             let pass = ModePass {
                 g,
                 gm: &gm,
+                loaded: &loaded,
                 nm,
                 alpha,
                 rho,
@@ -652,8 +657,11 @@ impl<'a> ModeRows<'a> {
 /// The commit pass over a group's modes (see [`SubstructureStepper::form_history`]).
 struct ModePass<'a> {
     g: &'a Group,
-    /// The group's committed rail forces (n_r × k), empty when no modal force is needed.
+    /// The committed rail forces of the group's loaded spans (n_r × loaded), empty when
+    /// no modal force is needed.
     gm: &'a [f64],
+    /// Positions in the group of the spans in `gm`.
+    loaded: &'a [usize],
     nm: Step,
     alpha: f64,
     rho: f64,
@@ -668,12 +676,16 @@ impl ModePass<'_> {
         let nr = g.red.phi_r.nrows();
         let count = rows.first().map_or(0, |r| r.q.len());
         let (mut fq, mut dh) = (vec![0.0; rows.len()], vec![0.0; rows.len()]);
+        let mut fl = vec![0.0; self.loaded.len()];
         let phi = g.red.phi_r.as_slice();
         for i in 0..count {
             let j = lo + i;
             let col = &phi[j * nr..(j + 1) * nr];
             if !self.gm.is_empty() {
-                dot_cols(col, self.gm, &mut fq);
+                dot_cols(col, self.gm, &mut fl);
+                for (&c, &f) in self.loaded.iter().zip(&fl) {
+                    fq[c] = f;
+                }
             }
             for (c, r) in rows.iter_mut().enumerate() {
                 if self.advance {
@@ -699,6 +711,42 @@ impl ModePass<'_> {
     }
 }
 
+/// H g and R g (n_r × k each, column-major; R g zero without the static correction) for
+/// the k columns of `gm`. Each core takes the matrix columns that hold half the entries
+/// of H and R.
+fn loaded_products(g: &Group, gm: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let nr = g.h.n();
+    let len = gm.len();
+    let g32: Vec<f32> = match g.r32 {
+        Some(_) => gm.iter().map(|&x| x as f32).collect(),
+        None => Vec::new(),
+    };
+    let js = g.h.half_split();
+    let part = |cols: std::ops::Range<usize>| {
+        let mut oh = vec![0.0; len];
+        g.h.add_mul_cols(cols.clone(), gm, &mut oh);
+        let mut o32 = vec![0.0_f32; if g.r32.is_some() { len } else { 0 }];
+        if let Some(r32) = &g.r32 {
+            r32.add_mul_cols(cols, &g32, &mut o32);
+        }
+        (oh, o32)
+    };
+    let (mut first, mut second) = (None, None);
+    crate::two_way::both(|| first = Some(part(0..js)), || second = Some(part(js..nr)));
+    let ((mut oh, a32), (oh2, b32)) = (
+        first.expect("both halves ran"),
+        second.expect("both halves ran"),
+    );
+    oh.iter_mut().zip(&oh2).for_each(|(a, b)| *a += b);
+    let mut oc = vec![0.0; len];
+    if g.r32.is_some() {
+        for ((o, a), b) in oc.iter_mut().zip(&a32).zip(&b32) {
+            *o = f64::from(*a) + f64::from(*b);
+        }
+    }
+    (oh, oc)
+}
+
 impl Stepper for SubstructureStepper {
     fn dt(&self) -> f64 {
         self.nm.h
@@ -714,48 +762,35 @@ impl Stepper for SubstructureStepper {
         let nb = fb.len();
         let mut zb = DVector::from_vec(fb);
         let nm = self.nm;
-        // Per group: H g and R g for all its spans (n_r × k each, column-major).
+        // Per group: H g and R g for all its spans (n_r × k each, column-major). A span
+        // without a pole has g = 0 and so H g = R g = 0: only the loaded spans' columns
+        // enter the products (about 3 of 5 spans on average over a train's crossing), and
+        // each column's arithmetic does not depend on the others', so skipping changes
+        // no result.
         let mut outs: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(self.groups.len());
         for g in &self.groups {
             let nr = g.h.n();
             let k = g.spans.len();
-            let gm: Vec<f64> = g
-                .spans
-                .iter()
-                .flat_map(|&s| self.trial[s].g.iter().copied())
+            let loaded: Vec<usize> = (0..k)
+                .filter(|&c| self.trial[g.spans[c]].g.iter().any(|&x| x != 0.0))
                 .collect();
-            // Each core takes the matrix columns that hold half the entries of H and R.
-            let g32: Vec<f32> = match g.r32 {
-                Some(_) => gm.iter().map(|&x| x as f32).collect(),
-                None => Vec::new(),
-            };
-            let js = g.h.half_split();
-            let part = |cols: std::ops::Range<usize>| {
-                let mut oh = vec![0.0; nr * k];
-                g.h.add_mul_cols(cols.clone(), &gm, &mut oh);
-                let mut o32 = vec![0.0_f32; if g.r32.is_some() { nr * k } else { 0 }];
-                if let Some(r32) = &g.r32 {
-                    r32.add_mul_cols(cols, &g32, &mut o32);
+            let (mut oh, mut oc) = (vec![0.0; nr * k], vec![0.0; nr * k]);
+            if !loaded.is_empty() {
+                let gm: Vec<f64> = loaded
+                    .iter()
+                    .flat_map(|&c| self.trial[g.spans[c]].g.iter().copied())
+                    .collect();
+                let (h, c) = loaded_products(g, &gm);
+                for (a, &c0) in loaded.iter().enumerate() {
+                    oh[c0 * nr..(c0 + 1) * nr].copy_from_slice(&h[a * nr..(a + 1) * nr]);
+                    oc[c0 * nr..(c0 + 1) * nr].copy_from_slice(&c[a * nr..(a + 1) * nr]);
                 }
-                (oh, o32)
-            };
-            let (mut first, mut second) = (None, None);
-            crate::two_way::both(|| first = Some(part(0..js)), || second = Some(part(js..nr)));
-            let ((mut oh, a32), (oh2, b32)) = (
-                first.expect("both halves ran"),
-                second.expect("both halves ran"),
-            );
-            oh.iter_mut().zip(&oh2).for_each(|(a, b)| *a += b);
-            let mut oc = vec![0.0; nr * k];
-            if g.r32.is_some() {
-                for ((o, a), b) in oc.iter_mut().zip(&a32).zip(&b32) {
-                    *o = f64::from(*a) + f64::from(*b);
-                }
-            }
-            let zt = g.z.tr_mul(&DMatrix::from_column_slice(nr, k, &gm));
-            for (c, &s) in g.spans.iter().enumerate() {
-                for (x, &gx) in self.span_b[s].iter().enumerate() {
-                    zb[gx] += zt[(x, c)];
+                let zt =
+                    g.z.tr_mul(&DMatrix::from_column_slice(nr, loaded.len(), &gm));
+                for (a, &c0) in loaded.iter().enumerate() {
+                    for (x, &gx) in self.span_b[g.spans[c0]].iter().enumerate() {
+                        zb[gx] += zt[(x, a)];
+                    }
                 }
             }
             outs.push((oh, oc));
