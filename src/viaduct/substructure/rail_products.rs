@@ -7,8 +7,9 @@
 //! stored as packed lower triangles (half the bytes of a full matrix) and read once per
 //! product for all k columns, and Φ_r is read a column at a time, with that column's dot
 //! products and updates done while it is in L1 (the stepper reads Φ_r once per step for
-//! both the modal forces and the history); a general GEMM repacks the matrix on every
-//! call. On an idle machine this is as fast as faer's GEMM on two rayon threads; the
+//! both the modal forces and the history), from a single-precision copy widened exactly
+//! to double (these passes are bound by the bytes read: on this host about 3 GB/s per
+//! core from the shared cache); a general GEMM repacks the matrix on every call. On an idle machine this is as fast as faer's GEMM on two rayon threads; the
 //! gain is on a shared one, where the callers split the products over the two-way
 //! helper, which parks, instead of a rayon pool. AVX-512 and AVX2/FMA versions are
 //! chosen at run time (the crate is built for the x86-64 baseline, SSE2 only).
@@ -188,20 +189,23 @@ where
     acc.iter().fold(tail, |a, &b| a + b)
 }
 
-/// out[c] = a · x_c for the k columns of x (n × k, column-major; a of length n).
-pub(crate) fn dot_cols(a: &[f64], x: &[f64], out: &mut [f64]) {
+/// out[c] = a · x_c for the k columns of x (n × k, column-major; a of length n, stored in
+/// single precision and widened exactly, so the products are those of double-precision
+/// values: half the bytes of a column read, which bounds these kernels).
+pub(crate) fn dot_cols(a: &[f32], x: &[f64], out: &mut [f64]) {
     assert_eq!(x.len(), a.len() * out.len());
     dispatch!(avx512::dot_cols, dot_cols_avx, dot_cols_body, a, x, out);
 }
 
-/// y_c += s[c] a for the k columns of y (n × k, column-major; a of length n).
-pub(crate) fn axpy_cols(a: &[f64], s: &[f64], y: &mut [f64]) {
+/// y_c += s[c] a for the k columns of y (n × k, column-major; a of length n in single
+/// precision, widened exactly).
+pub(crate) fn axpy_cols(a: &[f32], s: &[f64], y: &mut [f64]) {
     assert_eq!(y.len(), a.len() * s.len());
     dispatch!(avx512::axpy_cols, axpy_cols_avx, axpy_cols_body, a, s, y);
 }
 
 #[inline(always)]
-fn dot_cols_body(a: &[f64], x: &[f64], out: &mut [f64], fma: impl Fn(f64, f64, f64) -> f64) {
+fn dot_cols_body(a: &[f32], x: &[f64], out: &mut [f64], fma: impl Fn(f64, f64, f64) -> f64) {
     let n = a.len();
     for (xc, o) in x.chunks_exact(n).zip(out.iter_mut()) {
         let mut acc = [0.0; 8];
@@ -209,36 +213,36 @@ fn dot_cols_body(a: &[f64], x: &[f64], out: &mut [f64], fma: impl Fn(f64, f64, f
         let mut xv = xc.chunks_exact(8);
         for (av, xw) in (&mut ac).zip(&mut xv) {
             for l in 0..8 {
-                acc[l] = fma(av[l], xw[l], acc[l]);
+                acc[l] = fma(f64::from(av[l]), xw[l], acc[l]);
             }
         }
         let tail = ac
             .remainder()
             .iter()
             .zip(xv.remainder())
-            .fold(0.0, |s, (&p, &q)| fma(p, q, s));
+            .fold(0.0, |s, (&p, &q)| fma(f64::from(p), q, s));
         *o = acc.iter().fold(tail, |s, &v| s + v);
     }
 }
 
 #[inline(always)]
-fn axpy_cols_body(a: &[f64], s: &[f64], y: &mut [f64], fma: impl Fn(f64, f64, f64) -> f64) {
+fn axpy_cols_body(a: &[f32], s: &[f64], y: &mut [f64], fma: impl Fn(f64, f64, f64) -> f64) {
     for (yc, &sc) in y.chunks_exact_mut(a.len()).zip(s) {
         for (yv, &av) in yc.iter_mut().zip(a) {
-            *yv = fma(av, sc, *yv);
+            *yv = fma(f64::from(av), sc, *yv);
         }
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn dot_cols_avx(a: &[f64], x: &[f64], out: &mut [f64]) {
+unsafe fn dot_cols_avx(a: &[f32], x: &[f64], out: &mut [f64]) {
     dot_cols_body(a, x, out, f64::mul_add)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn axpy_cols_avx(a: &[f64], s: &[f64], y: &mut [f64]) {
+unsafe fn axpy_cols_avx(a: &[f32], s: &[f64], y: &mut [f64]) {
     axpy_cols_body(a, s, y, f64::mul_add)
 }
 
@@ -339,12 +343,18 @@ mod avx512 {
         _mm512_reduce_add_ps
     );
 
+    /// Eight single-precision values from `p`, widened (exactly) to double precision.
+    #[target_feature(enable = "avx512f")]
+    unsafe fn widened(p: *const f32) -> __m512d {
+        _mm512_cvtps_pd(_mm256_loadu_ps(p))
+    }
+
     /// out[c] = a · x_c.
     ///
     /// # Safety
     /// AVX-512F must be available; x holds out.len() columns of a.len().
     #[target_feature(enable = "avx512f")]
-    pub unsafe fn dot_cols(a: &[f64], x: &[f64], out: &mut [f64]) {
+    pub unsafe fn dot_cols(a: &[f32], x: &[f64], out: &mut [f64]) {
         let n = a.len();
         let full = n / 8 * 8;
         for (cb, ob) in out.chunks_mut(BLOCK).enumerate() {
@@ -354,7 +364,7 @@ mod avx512 {
             let mut acc = [_mm512_setzero_pd(); BLOCK];
             let mut i = 0;
             while i < full {
-                let av = _mm512_loadu_pd(a.as_ptr().add(i));
+                let av = widened(a.as_ptr().add(i));
                 for c in 0..kb {
                     acc[c] = _mm512_fmadd_pd(av, _mm512_loadu_pd(xp[c].add(i)), acc[c]);
                 }
@@ -363,7 +373,7 @@ mod avx512 {
             for c in 0..kb {
                 let mut s = _mm512_reduce_add_pd(acc[c]);
                 for i in full..n {
-                    s += a[i] * *xp[c].add(i);
+                    s += f64::from(a[i]) * *xp[c].add(i);
                 }
                 ob[c] = s;
             }
@@ -375,7 +385,7 @@ mod avx512 {
     /// # Safety
     /// AVX-512F must be available; y holds s.len() columns of a.len().
     #[target_feature(enable = "avx512f")]
-    pub unsafe fn axpy_cols(a: &[f64], s: &[f64], y: &mut [f64]) {
+    pub unsafe fn axpy_cols(a: &[f32], s: &[f64], y: &mut [f64]) {
         let n = a.len();
         let full = n / 8 * 8;
         for (cb, sb) in s.chunks(BLOCK).enumerate() {
@@ -385,7 +395,7 @@ mod avx512 {
             let sv: [__m512d; BLOCK] = std::array::from_fn(|c| _mm512_set1_pd(sb[c.min(kb - 1)]));
             let mut i = 0;
             while i < full {
-                let av = _mm512_loadu_pd(a.as_ptr().add(i));
+                let av = widened(a.as_ptr().add(i));
                 for c in 0..kb {
                     let yv = _mm512_loadu_pd(yp[c].add(i));
                     _mm512_storeu_pd(yp[c].add(i), _mm512_fmadd_pd(av, sv[c], yv));
@@ -394,7 +404,7 @@ mod avx512 {
             }
             for c in 0..kb {
                 for i in full..n {
-                    *yp[c].add(i) += a[i] * sb[c];
+                    *yp[c].add(i) += f64::from(a[i]) * sb[c];
                 }
             }
         }
@@ -457,10 +467,11 @@ mod tests {
     fn column_dots_and_updates_equal_the_dense_ones() {
         for n in [3, 8, 21] {
             let k = 4;
-            let a: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+            let a32: Vec<f32> = (0..n).map(|i| (i as f32 * 0.7).sin()).collect();
+            let a: Vec<f64> = a32.iter().map(|&v| f64::from(v)).collect();
             let x = DMatrix::from_fn(n, k, |i, c| (i as f64 + 2.0 * c as f64).cos());
             let mut d = vec![0.0; k];
-            dot_cols(&a, x.as_slice(), &mut d);
+            dot_cols(&a32, x.as_slice(), &mut d);
             let av = nalgebra::DVector::from_column_slice(&a);
             for c in 0..k {
                 let want = av.dot(&x.column(c));
@@ -468,7 +479,7 @@ mod tests {
             }
             let s = [0.5, -1.0, 2.0, 0.25];
             let mut y = x.as_slice().to_vec();
-            axpy_cols(&a, &s, &mut y);
+            axpy_cols(&a32, &s, &mut y);
             for c in 0..k {
                 for i in 0..n {
                     let want = x[(i, c)] + s[c] * a[i];

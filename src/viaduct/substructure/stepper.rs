@@ -84,6 +84,15 @@ struct Group {
     r32: Option<SymPacked<f32>>,
     /// Z = Ψ_r − Φ_r D⁻¹ G (n_r × n_bl), G = (c_m + c_d α) M_qb.
     z: DMatrix<f64>,
+    /// Φ_r rounded to single precision (n_r × n_m, column-major), and the same values in
+    /// double precision. Every use in the integration (H, Z, the modal forces Φ_rᵀ g,
+    /// the rail motion Φ_r q, the statics) takes these, so the reduced model is exactly
+    /// the one whose rail-row shapes differ from the computed ones by the rounding (a
+    /// relative 6e-8, the precision the stored full shapes Φ already have): consistent,
+    /// symmetric, nothing that accumulates. The commit's pass over Φ_r, which is bound
+    /// by reading it, then reads half the bytes.
+    phi32: Vec<f32>,
+    phi_r: DMatrix<f64>,
 }
 
 /// State of one span.
@@ -290,11 +299,17 @@ impl SubstructureStepper {
                 .zip(&cq)
                 .map(|(w, c)| 1.0 / (w * w + cd * c + cm))
                 .collect();
-            let mut pd = r.phi_r.clone();
+            let phi32: Vec<f32> = r.phi_r.iter().map(|&x| x as f32).collect();
+            let phi_r = DMatrix::from_iterator(
+                r.phi_r.nrows(),
+                r.phi_r.ncols(),
+                phi32.iter().map(|&x| f64::from(x)),
+            );
+            let mut pd = phi_r.clone();
             for (j, d) in dinv.iter().enumerate() {
                 pd.column_mut(j).scale_mut(*d);
             }
-            let h = SymPacked::<f64>::lower_of(&(&pd * r.phi_r.transpose()));
+            let h = SymPacked::<f64>::lower_of(&(&pd * phi_r.transpose()));
             let r32 = options
                 .static_correction
                 .then(|| SymPacked::<f32>::lower_of(&r.resid));
@@ -308,6 +323,8 @@ impl SubstructureStepper {
                 h,
                 r32,
                 z,
+                phi32,
+                phi_r,
             });
         }
         // Interface matrices.
@@ -500,7 +517,7 @@ impl SubstructureStepper {
         let forces = advance || rho != 0.0;
         let span_group = &self.span_group;
         for (gi, g) in self.groups.iter().enumerate() {
-            let (nr, m, k) = (g.red.phi_r.nrows(), g.red.phi_r.ncols(), g.spans.len());
+            let (nr, m, k) = (g.phi_r.nrows(), g.phi_r.ncols(), g.spans.len());
             // Only the loaded spans have modal forces (the others' dot products are 0).
             let loaded: Vec<usize> = if forces {
                 (0..g.spans.len())
@@ -673,11 +690,11 @@ impl ModePass<'_> {
     /// Φ_r D⁻¹ h_q into `pm` (n_r × k).
     fn run(&self, lo: usize, rows: &mut [ModeRows<'_>], pm: &mut [f64]) {
         let (g, nm) = (self.g, self.nm);
-        let nr = g.red.phi_r.nrows();
+        let nr = g.phi_r.nrows();
         let count = rows.first().map_or(0, |r| r.q.len());
         let (mut fq, mut dh) = (vec![0.0; rows.len()], vec![0.0; rows.len()]);
         let mut fl = vec![0.0; self.loaded.len()];
-        let phi = g.red.phi_r.as_slice();
+        let phi = &g.phi32;
         for i in 0..count {
             let j = lo + i;
             let col = &phi[j * nr..(j + 1) * nr];
@@ -863,18 +880,19 @@ impl Stepper for SubstructureStepper {
                 .solve(&rb)
         };
         for s in 0..self.trial.len() {
-            let g = self.groups[self.span_group[s]].red.clone();
+            let group = &self.groups[self.span_group[s]];
+            let (g, phi_r) = (group.red.clone(), &group.phi_r);
             let b = &self.span_b[s];
             let ubl = DVector::from_fn(b.len(), |x, _| ub[b[x]]);
             let t = &mut self.trial[s];
             let gv = DVector::from_column_slice(&t.g);
-            let fq = g.phi_r.tr_mul(&gv);
+            let fq = phi_r.tr_mul(&gv);
             for j in 0..t.q.len() {
                 t.q[j] = fq[j] / (g.omega[j] * g.omega[j]);
                 t.qd[j] = 0.0;
                 t.qdd[j] = 0.0;
             }
-            let um = &g.phi_r * DVector::from_column_slice(&t.q) + &g.psi_r * ubl;
+            let um = phi_r * DVector::from_column_slice(&t.q) + &g.psi_r * ubl;
             t.um.copy_from_slice(um.as_slice());
             t.vm.iter_mut().for_each(|x| *x = 0.0);
             t.am.iter_mut().for_each(|x| *x = 0.0);
