@@ -4,7 +4,8 @@
 //! A shell span has ~640 rail DOFs and ~900 modes, so the one-step flexibility H, the
 //! residual flexibility R and the modal matrix Φ_r are megabytes, read two or three
 //! times per step for a few fused multiply-adds per entry. So the symmetric H and R are
-//! stored as packed lower triangles (half the bytes of a full matrix) and read once per
+//! stored as packed lower triangles in single precision (a quarter of the bytes of a full
+//! double matrix; H is multiplied in double precision, R in single) and read once per
 //! product for all k columns, and Φ_r is read a column at a time, with that column's dot
 //! products and updates done while it is in L1 (the stepper reads Φ_r once per step for
 //! both the modal forces and the history), from a single-precision copy widened exactly
@@ -143,7 +144,6 @@ macro_rules! sym_packed {
     };
 }
 
-sym_packed!(f64, 8, |x| x, sym_body_f64, avx512::sym_f64, sym_avx_f64);
 sym_packed!(
     f32,
     16,
@@ -152,6 +152,63 @@ sym_packed!(
     avx512::sym_f32,
     sym_avx_f32
 );
+
+impl SymPacked<f32> {
+    /// y += A_J x as [`SymPacked::add_mul_cols`], for double-precision x and y: the
+    /// single-precision entries are widened exactly, so this is the product of a fixed
+    /// double-precision matrix (the stored one) in double-precision arithmetic.
+    pub fn add_mul_cols_wide(&self, cols: std::ops::Range<usize>, x: &[f64], y: &mut [f64]) {
+        let n = self.n;
+        assert!(n > 0 && x.len() == y.len() && x.len().is_multiple_of(n));
+        assert!(cols.start <= cols.end && cols.end <= n);
+        assert_eq!(self.data.len(), n * (n + 1) / 2);
+        let (j0, j1) = (cols.start, cols.end);
+        dispatch!(
+            avx512::sym_wide,
+            sym_avx_wide,
+            sym_body_wide,
+            n,
+            j0,
+            j1,
+            &self.data,
+            x,
+            y
+        );
+    }
+}
+
+#[inline(always)]
+fn sym_body_wide(
+    n: usize,
+    j0: usize,
+    j1: usize,
+    data: &[f32],
+    x: &[f64],
+    y: &mut [f64],
+    fma: impl Fn(f64, f64, f64) -> f64,
+) {
+    let mut off = packed_offset(n, j0);
+    for j in j0..j1 {
+        let col = &data[off..off + n - j];
+        off += n - j;
+        for (xc, yc) in x.chunks_exact(n).zip(y.chunks_exact_mut(n)) {
+            let xj = xc[j];
+            let mut below = 0.0;
+            for i in 1..n - j {
+                let a = f64::from(col[i]);
+                yc[j + i] = fma(a, xj, yc[j + i]);
+                below = fma(a, xc[j + i], below);
+            }
+            yc[j] = fma(f64::from(col[0]), xj, yc[j] + below);
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn sym_avx_wide(n: usize, j0: usize, j1: usize, data: &[f32], x: &[f64], y: &mut [f64]) {
+    sym_body_wide(n, j0, j1, data, x, y, f64::mul_add)
+}
 
 /// y += s a, returning a · x (W independent partial sums so the adds do not wait on
 /// each other).
@@ -257,9 +314,10 @@ mod avx512 {
     const BLOCK: usize = 4;
 
     macro_rules! sym_kernel {
-        ($name:ident, $t:ty, $w:literal, $vec:ty, $zero:ident, $load:ident, $store:ident,
-         $set1:ident, $fmadd:ident, $reduce:ident) => {
-            /// y = A x, A packed symmetric (lower triangle by columns), k columns.
+        ($name:ident, $ta:ty, $t:ty, $w:literal, $vec:ty, $zero:ident, $loada:ident,
+         $load:ident, $store:ident, $set1:ident, $fmadd:ident, $reduce:ident) => {
+            /// y = A x, A packed symmetric (lower triangle by columns, entries of type
+            /// `$ta`, widened exactly to `$t`), k columns.
             ///
             /// # Safety
             /// AVX-512F must be available; `data` holds n (n + 1)/2 entries, x and y
@@ -269,7 +327,7 @@ mod avx512 {
                 n: usize,
                 j0: usize,
                 j1: usize,
-                data: &[$t],
+                data: &[$ta],
                 x: &[$t],
                 y: &mut [$t],
             ) {
@@ -293,7 +351,7 @@ mod avx512 {
                         let full = len / $w * $w;
                         let mut i = 0;
                         while i < full {
-                            let av = $load(a.add(i));
+                            let av = $loada(a.add(i));
                             for c in 0..kb {
                                 let yv = $load(yp[c].add(r0 + i));
                                 $store(yp[c].add(r0 + i), $fmadd(av, xs[c], yv));
@@ -305,11 +363,11 @@ mod avx512 {
                             let xj = *xp[c].add(j);
                             let mut below = $reduce(acc[c]);
                             for i in full..len {
-                                let av = *a.add(i);
+                                let av = <$t>::from(*a.add(i));
                                 *yp[c].add(r0 + i) += av * xj;
                                 below += av * *xp[c].add(r0 + i);
                             }
-                            *yp[c].add(j) += *col * xj + below;
+                            *yp[c].add(j) += <$t>::from(*col) * xj + below;
                         }
                     }
                     c0 += kb;
@@ -319,28 +377,32 @@ mod avx512 {
     }
 
     sym_kernel!(
-        sym_f64,
-        f64,
-        8,
-        __m512d,
-        _mm512_setzero_pd,
-        _mm512_loadu_pd,
-        _mm512_storeu_pd,
-        _mm512_set1_pd,
-        _mm512_fmadd_pd,
-        _mm512_reduce_add_pd
-    );
-    sym_kernel!(
         sym_f32,
+        f32,
         f32,
         16,
         __m512,
         _mm512_setzero_ps,
         _mm512_loadu_ps,
+        _mm512_loadu_ps,
         _mm512_storeu_ps,
         _mm512_set1_ps,
         _mm512_fmadd_ps,
         _mm512_reduce_add_ps
+    );
+    sym_kernel!(
+        sym_wide,
+        f32,
+        f64,
+        8,
+        __m512d,
+        _mm512_setzero_pd,
+        widened,
+        _mm512_loadu_pd,
+        _mm512_storeu_pd,
+        _mm512_set1_pd,
+        _mm512_fmadd_pd,
+        _mm512_reduce_add_pd
     );
 
     /// Eight single-precision values from `p`, widened (exactly) to double precision.
@@ -431,26 +493,7 @@ mod tests {
                 let a = sym(n);
                 let x = DMatrix::from_fn(n, k, |i, c| (i as f64 * 0.3 - c as f64).cos());
                 let want = &a * &x;
-                let mut y = vec![0.0; n * k];
-                let packed = SymPacked::<f64>::lower_of(&a);
-                packed.mul_cols(x.as_slice(), &mut y);
-                for (u, v) in y.iter().zip(want.iter()) {
-                    assert!(
-                        (u - v).abs() <= 1e-13 * (1.0 + v.abs()),
-                        "n {n} k {k}: {u} vs {v}"
-                    );
-                }
-                // Two column ranges split where each holds half the entries add up to it.
-                let js = packed.half_split();
-                let mut y2 = vec![0.0; n * k];
-                packed.add_mul_cols(0..js, x.as_slice(), &mut y2);
-                packed.add_mul_cols(js..n, x.as_slice(), &mut y2);
-                for (u, v) in y2.iter().zip(want.iter()) {
-                    assert!(
-                        (u - v).abs() <= 1e-13 * (1.0 + v.abs()),
-                        "split n {n}: {u} vs {v}"
-                    );
-                }
+                let js = SymPacked::<f32>::lower_of(&a).half_split();
                 let x32: Vec<f32> = x.iter().map(|&v| v as f32).collect();
                 let mut y32 = vec![0.0_f32; n * k];
                 SymPacked::<f32>::lower_of(&a).mul_cols(&x32, &mut y32);
@@ -458,6 +501,20 @@ mod tests {
                     // Single precision: 2^-24 per rounding, n terms.
                     let tol = 4.0 * n as f64 * 6e-8 * (1.0 + v.abs()) * 4.0;
                     assert!((f64::from(*u) - v).abs() <= tol, "f32 n {n}: {u} vs {v}");
+                }
+                // Single-precision entries in double-precision arithmetic: the exact
+                // product of the rounded matrix, to double-precision rounding.
+                let rounded = a.map(|v| f64::from(v as f32));
+                let want = &rounded * &x;
+                let wide = SymPacked::<f32>::lower_of(&a);
+                let mut yw = vec![0.0; n * k];
+                wide.add_mul_cols_wide(0..js, x.as_slice(), &mut yw);
+                wide.add_mul_cols_wide(js..n, x.as_slice(), &mut yw);
+                for (u, v) in yw.iter().zip(want.iter()) {
+                    assert!(
+                        (u - v).abs() <= 1e-13 * (1.0 + v.abs()),
+                        "wide n {n}: {u} vs {v}"
+                    );
                 }
             }
         }

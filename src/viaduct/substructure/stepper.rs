@@ -73,8 +73,14 @@ struct Group {
     /// 1 / D per mode (D = Ω² + c_d c_q + c_m).
     dinv: Vec<f64>,
     /// One-step dynamic flexibility H = Φ_r D⁻¹ Φ_rᵀ at the rail DOFs (n_r × n_r,
-    /// symmetric, packed).
-    h: SymPacked<f64>,
+    /// symmetric, packed), stored in single precision and multiplied in double. The
+    /// stored matrix is fixed, so the trial's rail motion p + H g + Z u_b differs from
+    /// the modal state's by a fixed linear function of g, 6e-8 of it, that does not
+    /// accumulate: the rail motion is formed afresh from the modal history p every step,
+    /// and its Newmark velocity sees only the change of that offset over a step
+    /// (single-precision arithmetic, whose rounding changes from step to step, would
+    /// random-walk in that velocity recursion). Half the bytes of the trial's product.
+    h: SymPacked<f32>,
     /// The residual flexibility R in single precision (symmetric, packed), `None`
     /// without static correction. R g is quasi-static and enters no recursion (its rates
     /// are differences of stored values), so its rounding (1e-7 of a ~1e-5 m local
@@ -309,7 +315,7 @@ impl SubstructureStepper {
             for (j, d) in dinv.iter().enumerate() {
                 pd.column_mut(j).scale_mut(*d);
             }
-            let h = SymPacked::<f64>::lower_of(&(&pd * phi_r.transpose()));
+            let h = SymPacked::<f32>::lower_of(&(&pd * phi_r.transpose()));
             let r32 = options
                 .static_correction
                 .then(|| SymPacked::<f32>::lower_of(&r.resid));
@@ -741,7 +747,7 @@ fn loaded_products(g: &Group, gm: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let js = g.h.half_split();
     let part = |cols: std::ops::Range<usize>| {
         let mut oh = vec![0.0; len];
-        g.h.add_mul_cols(cols.clone(), gm, &mut oh);
+        g.h.add_mul_cols_wide(cols.clone(), gm, &mut oh);
         let mut o32 = vec![0.0_f32; if g.r32.is_some() { len } else { 0 }];
         if let Some(r32) = &g.r32 {
             r32.add_mul_cols(cols, &g32, &mut o32);
