@@ -28,6 +28,7 @@
 //! content up to its Nyquist frequency that no modal cut-off below it reproduces.
 
 use super::super::error::ViaductError;
+use super::super::kernels::dot2;
 use super::super::probe::{ProbeRows, ProbeState};
 use super::super::rail_map::{Carrier, RailLoad, RailState, ROW_DOFS};
 use super::super::shared_places::SharedPlaces;
@@ -592,10 +593,9 @@ impl SubstructureStepper {
                     rhs[gx] += rho * fb[x];
                 }
             }
-            let back = r.m_qb.tr_mul(&DVector::from_column_slice(&xq[s]));
-            let gd = r.m_qb.tr_mul(&DVector::from_column_slice(&dhs[s])) * gamma;
+            let (back, gd) = tr_dots2(&r.m_qb, &xq[s], &dhs[s]);
             for (x, &gx) in b.iter().enumerate() {
-                rhs[gx] += back[x] - gd[x];
+                rhs[gx] += back[x] - gamma * gd[x];
             }
         }
         self.ub0 = self.schur.solve(&rhs).as_slice().to_vec();
@@ -734,6 +734,20 @@ impl ModePass<'_> {
     }
 }
 
+/// mᵀ x, each column's dot product with independent partial sums (vectorised).
+fn tr_dots(m: &DMatrix<f64>, x: &[f64]) -> Vec<f64> {
+    tr_dots2(m, x, x).0
+}
+
+/// (mᵀ x, mᵀ y), one pass over each column of m.
+fn tr_dots2(m: &DMatrix<f64>, x: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let simd = crate::viaduct::kernels::simd_available();
+    let n = m.nrows();
+    (0..m.ncols())
+        .map(|j| dot2(simd, &m.as_slice()[j * n..(j + 1) * n], x, y))
+        .unzip()
+}
+
 /// H g and R g (n_r × k each, column-major; R g zero without the static correction) for
 /// the k columns of `gm`. Each core takes the matrix columns that hold half the entries
 /// of H and R.
@@ -808,11 +822,10 @@ impl Stepper for SubstructureStepper {
                     oh[c0 * nr..(c0 + 1) * nr].copy_from_slice(&h[a * nr..(a + 1) * nr]);
                     oc[c0 * nr..(c0 + 1) * nr].copy_from_slice(&c[a * nr..(a + 1) * nr]);
                 }
-                let zt =
-                    g.z.tr_mul(&DMatrix::from_column_slice(nr, loaded.len(), &gm));
                 for (a, &c0) in loaded.iter().enumerate() {
+                    let zt = tr_dots(&g.z, &gm[a * nr..(a + 1) * nr]);
                     for (x, &gx) in self.span_b[g.spans[c0]].iter().enumerate() {
-                        zb[gx] += zt[(x, a)];
+                        zb[gx] += zt[x];
                     }
                 }
             }
@@ -967,11 +980,13 @@ impl Stepper for SubstructureStepper {
                 let c = &self.committed[s];
                 let b = &self.span_b[s];
                 let pd = self.probe_dof(s, l);
-                let dot = |a: &[f64], x: &[f64]| a.iter().zip(x).map(|(p, q)| p * q).sum::<f64>();
                 let iface = |x: &[f64]| (0..b.len()).map(|k| pd.psi[k] * x[b[k]]).sum::<f64>();
-                st.disp[d] += w * (dot(&pd.phi, &c.q) + iface(&self.ub[0]));
-                st.vel[d] += w * (dot(&pd.phi, &c.qd) + iface(&self.ub[1]));
-                st.acc[d] += w * (dot(&pd.phi, &c.qdd) + iface(&self.ub[2]));
+                let simd = crate::viaduct::kernels::simd_available();
+                let (q, qd) = dot2(simd, &pd.phi, &c.q, &c.qd);
+                let (qdd, _) = dot2(simd, &pd.phi, &c.qdd, &c.qdd);
+                st.disp[d] += w * (q + iface(&self.ub[0]));
+                st.vel[d] += w * (qd + iface(&self.ub[1]));
+                st.acc[d] += w * (qdd + iface(&self.ub[2]));
                 // The correction is the quasi-static response of the modes above the
                 // cut-off: its displacement and (backward-difference) velocity count; its
                 // acceleration, a second difference of R g, is left out — it grows as 1/h²
@@ -979,7 +994,7 @@ impl Stepper for SubstructureStepper {
                 // girder midspan az 1.56 / 1.95 / 4.05 m/s² at
                 // 2e-4 / 1e-4 / 5e-5 s with it, 1.64 / 1.78 / 1.80 without).
                 if self.options.static_correction {
-                    let (c0, c1) = (dot(&pd.resid, &c.g), dot(&pd.resid, &c.g1));
+                    let (c0, c1) = dot2(simd, &pd.resid, &c.g, &c.g1);
                     st.disp[d] += w * c0;
                     st.vel[d] += w * (c0 - c1) / h;
                 }
