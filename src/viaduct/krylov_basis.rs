@@ -127,20 +127,26 @@ impl Basis {
     }
 }
 
-/// Y = A X for a block X (n × b): one pass over A's entries, the block's rows
-/// contiguous (X and Y transposed to row-major).
+/// Y = A X for a block X (n × b), A stored with both triangles: row c of Y is column c
+/// of A (= row c, by symmetry) against the rows of X, summed in registers (a gather: no
+/// scattered read-modify-write of Y per entry, unlike the column-wise scatter), X
+/// transposed to row-major so one of its rows is contiguous.
 pub(crate) fn mul_block(a: &SymCsc, x: &DMatrix<f64>, y: &mut DMatrix<f64>) {
     let (n, b) = (x.nrows(), x.ncols());
     let xt = x.transpose();
     let xt = xt.as_slice();
     let mut yt = vec![0.0; n * b];
-    for c in 0..n {
-        let xc = &xt[c * b..(c + 1) * b];
-        for p in a.col_ptr[c]..a.col_ptr[c + 1] {
-            let (r, v) = (a.rows[p], a.vals[p]);
-            let yr = &mut yt[r * b..(r + 1) * b];
-            for (yy, xx) in yr.iter_mut().zip(xc) {
-                *yy += v * xx;
+    match b {
+        8 => gather_rows::<8>(a, xt, &mut yt),
+        4 => gather_rows::<4>(a, xt, &mut yt),
+        _ => {
+            for (c, yc) in yt.chunks_exact_mut(b.max(1)).enumerate() {
+                for p in a.col_ptr[c]..a.col_ptr[c + 1] {
+                    let (r, v) = (a.rows[p], a.vals[p]);
+                    for (yy, xx) in yc.iter_mut().zip(&xt[r * b..(r + 1) * b]) {
+                        *yy += v * xx;
+                    }
+                }
             }
         }
     }
@@ -148,6 +154,21 @@ pub(crate) fn mul_block(a: &SymCsc, x: &DMatrix<f64>, y: &mut DMatrix<f64>) {
         for r in 0..n {
             y[(r, j)] = yt[r * b + j];
         }
+    }
+}
+
+/// The gather of [`mul_block`] for a block of `B` columns (a fixed-size accumulator).
+fn gather_rows<const B: usize>(a: &SymCsc, xt: &[f64], yt: &mut [f64]) {
+    for (c, yc) in yt.chunks_exact_mut(B).enumerate() {
+        let range = a.col_ptr[c]..a.col_ptr[c + 1];
+        let mut acc = [0.0; B];
+        for (&r, &v) in a.rows[range.clone()].iter().zip(&a.vals[range]) {
+            let xr = &xt[r * B..(r + 1) * B];
+            for (s, x) in acc.iter_mut().zip(xr) {
+                *s += v * x;
+            }
+        }
+        yc.copy_from_slice(&acc);
     }
 }
 

@@ -1,10 +1,10 @@
 //! Every mode of a substructure below a cut-off, by spectrum slicing: the interval
-//! [0, λ_cut] is cut into windows holding at most `WINDOW` eigenvalues each (Sturm counts
+//! [0, λ_cut] is cut into windows holding at most 1.5 × `WINDOW` eigenvalues each (Sturm counts
 //! from LDLᵀ inertia at the window edges, so the count per window is exact), and each
 //! window is solved by a block shift-invert Krylov method shifted to its middle
 //! (M-orthonormal basis with full reorthogonalisation, Rayleigh–Ritz on (K, M)) until as
 //! many Ritz pairs inside the window have converged (relative residual ≤ 1e-6) as the
-//! window holds. Windows are independent, so the basis stays small (≈ 3 × window) however
+//! window holds. Windows are independent, so the basis stays small (≈ 3–4 × window) however
 //! many local deck modes lie below the cut-off — the single-shift solver of
 //! [`super::super::modal`] needs a basis of ≈ 2.5 × all modes and stalls on shell spans.
 
@@ -18,10 +18,16 @@ use nalgebra::DMatrix;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
-/// Most eigenvalues solved per window.
-const WINDOW: usize = 40;
+/// Most eigenvalues solved per window (before the split at 1.5 ×). Each window costs two
+/// factorisations and a basis of about 60 vectors beyond what its own modes need, so a
+/// wide window is cheaper per mode until the basis grows large enough for the
+/// orthogonalisation (quadratic in its size) to dominate: 60 needs 3.7 k Krylov vectors for
+/// the 914 modes of the SML shell span, 40 needed 5.0 k, 80 3.4 k but at a higher cost.
+const WINDOW: usize = 60;
 /// Krylov block size.
 const BLOCK: usize = 8;
+/// Ritz pairs per residual product in a convergence check.
+const CHECK_CHUNK: usize = 8;
 /// Accepted relative residual ‖Kx − λMx‖ / ‖Kx‖ (as in [`super::super::modal`]).
 const TOLERANCE: f64 = 1e-6;
 
@@ -55,37 +61,52 @@ pub fn modes_below(
         return Ok((truncate(all, keep), stats));
     }
     let pencil = Pencil::new(k, m)?;
-    let count_at = |lam: f64, stats: &mut SolveStats| -> Result<usize, ViaductError> {
-        stats.factorisations += 1;
-        Ok(pencil.factor(lam)?.below)
+    // Sturm counts at several shifts: independent factorisations, done in parallel and
+    // collected in shift order.
+    let counts_at = |lams: &[f64], stats: &mut SolveStats| -> Result<Vec<usize>, ViaductError> {
+        stats.factorisations += lams.len();
+        lams.par_iter()
+            .map(|&lam| Ok(pencil.factor(lam)?.below))
+            .collect()
     };
-    let total = count_at(lam_cut, &mut stats)?;
+    let total = counts_at(&[lam_cut], &mut stats)?[0];
     // Windows (λa, λb, count): uniform in frequency (the density of plate modes is about
     // uniform there), each split in two while it holds more than 1.5 × WINDOW.
     let first = total.div_ceil(WINDOW).max(1);
+    let lams: Vec<f64> = (1..first)
+        .map(|i| lam_cut * (i as f64 / first as f64).powi(2))
+        .collect();
     let mut edges = vec![(0.0_f64, 0usize)];
-    for i in 1..first {
-        let lam = lam_cut * (i as f64 / first as f64).powi(2);
-        edges.push((lam, count_at(lam, &mut stats)?));
-    }
+    edges.extend(lams.iter().copied().zip(counts_at(&lams, &mut stats)?));
     edges.push((lam_cut, total));
     let mut todo: Vec<(f64, f64, usize, usize)> = edges
         .windows(2)
         .map(|e| (e[0].0, e[1].0, e[0].1, e[1].1))
         .collect();
+    // Split in rounds, every window of a round at once (the same windows as splitting one
+    // at a time).
     let mut windows = Vec::new();
-    while let Some((a, b, na, nb)) = todo.pop() {
-        if nb == na {
-            continue;
+    while !todo.is_empty() {
+        let mut split = Vec::new();
+        for (a, b, na, nb) in todo.drain(..) {
+            if nb == na {
+                continue;
+            }
+            if 2 * (nb - na) <= 3 * WINDOW {
+                windows.push((a, b, nb - na));
+            } else {
+                split.push((a, b, na, nb));
+            }
         }
-        if 2 * (nb - na) <= 3 * WINDOW {
-            windows.push((a, b, nb - na));
-            continue;
+        let mids: Vec<f64> = split
+            .iter()
+            .map(|&(a, b, _, _)| (0.5 * (a.sqrt() + b.sqrt())).powi(2))
+            .collect();
+        let counts = counts_at(&mids, &mut stats)?;
+        for ((&(a, b, na, nb), &mid), nm) in split.iter().zip(&mids).zip(counts) {
+            todo.push((a, mid, na, nm));
+            todo.push((mid, b, nm, nb));
         }
-        let mid = (0.5 * (a.sqrt() + b.sqrt())).powi(2);
-        let nm = count_at(mid, &mut stats)?;
-        todo.push((mid, b, nm, nb));
-        todo.push((a, mid, na, nm));
     }
     windows.sort_by(|x, y| x.0.total_cmp(&y.0));
     let mut omega = Vec::with_capacity(total);
@@ -160,7 +181,9 @@ fn solve_window(
         factor.solve_many_in_place(next.as_mut_slice(), c);
         let full = basis.dim >= cap || basis.stalled;
         if basis.dim >= next_check || full {
-            next_check = basis.dim + BLOCK.max(basis.dim / 5);
+            // A check costs far less than the vectors a late one wastes (the early
+            // exit of `ritz_in`): check after every tenth more.
+            next_check = basis.dim + BLOCK.max(basis.dim / 10);
             if let Some(found) = basis.ritz_in((a, b), count) {
                 return Ok(found);
             }
@@ -192,17 +215,39 @@ impl Basis {
         inside.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         let p = inside.len();
         let y = DMatrix::from_fn(d, p, |r, c| eig.eigenvectors[(r, inside[c])]);
-        let kx = gemm_nn(&self.kq.as_slice()[..n * d], y.as_slice(), n, p);
-        let mx = gemm_nn(&self.mq.as_slice()[..n * d], y.as_slice(), n, p);
-        let good: Vec<(usize, f64, f64)> = inside
-            .iter()
-            .enumerate()
-            .map(|(c, &i)| {
-                let l = eig.eigenvalues[i];
-                let r = (kx.column(c) - mx.column(c) * l).norm()
+        // Residuals in chunks, the pairs farthest from the window's middle (the last to
+        // converge) first: the check gives up as soon as more pairs failed than the window
+        // can spare, so a check that fails costs a few columns, not all of them.
+        let mid = 0.5 * (a + b);
+        let lam = |c: usize| eig.eigenvalues[inside[c]];
+        let mut order: Vec<usize> = (0..p).collect();
+        order.sort_by(|&i, &j| {
+            (lam(j) - mid)
+                .abs()
+                .total_cmp(&(lam(i) - mid).abs())
+                .then(i.cmp(&j))
+        });
+        let spare = p - count;
+        let mut failed = 0;
+        let mut resid = vec![f64::INFINITY; p];
+        for chunk in order.chunks(CHECK_CHUNK) {
+            let yc = DMatrix::from_fn(d, chunk.len(), |r, c| y[(r, chunk[c])]);
+            let kx = gemm_nn(&self.kq.as_slice()[..n * d], yc.as_slice(), n, chunk.len());
+            let mx = gemm_nn(&self.mq.as_slice()[..n * d], yc.as_slice(), n, chunk.len());
+            for (c, &col) in chunk.iter().enumerate() {
+                let r = (kx.column(c) - mx.column(c) * lam(col)).norm()
                     / kx.column(c).norm().max(f64::MIN_POSITIVE);
-                (c, l, r)
-            })
+                resid[col] = r;
+                if r > TOLERANCE {
+                    failed += 1;
+                }
+            }
+            if failed > spare {
+                return None;
+            }
+        }
+        let good: Vec<(usize, f64, f64)> = (0..p)
+            .map(|c| (c, lam(c), resid[c]))
             .filter(|g| g.2 <= TOLERANCE)
             .collect();
         if good.len() != count {
