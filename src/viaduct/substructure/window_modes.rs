@@ -1,11 +1,11 @@
 //! Every mode of a substructure below a cut-off, by spectrum slicing: the interval
-//! [0, λ_cut] is cut into windows holding at most 1.5 × `WINDOW` eigenvalues each (Sturm counts
-//! from LDLᵀ inertia at the window edges, so the count per window is exact), and each
-//! window is solved by a block shift-invert Krylov method shifted to its middle
+//! [0, λ_cut] is cut into windows holding at most 1.5 × `WINDOW` eigenvalues each (Sturm
+//! counts from LDLᵀ inertia at the window edges, so the count per window is exact), and
+//! each window is solved by a block shift-invert Krylov method shifted to its middle
 //! (M-orthonormal basis with full reorthogonalisation, Rayleigh–Ritz on (K, M)) until as
 //! many Ritz pairs inside the window have converged (relative residual ≤ 1e-6) as the
-//! window holds. Windows are independent, so the basis stays small (≈ 3–4 × window) however
-//! many local deck modes lie below the cut-off — the single-shift solver of
+//! window holds. Windows are independent, so the basis stays small (≈ 3–4 × window)
+//! however many local deck modes lie below the cut-off — the single-shift solver of
 //! [`super::super::modal`] needs a basis of ≈ 2.5 × all modes and stalls on shell spans.
 
 use super::super::block_products::gemm_nn;
