@@ -45,6 +45,7 @@ pub fn emit(line: &OutLine, quiet: bool) {
         OutLine::Info(s) if !quiet => writeln!(std::io::stderr().lock(), "{s}"),
         OutLine::Info(_) => Ok(()),
         OutLine::Warning(s) => writeln!(std::io::stderr().lock(), "warning: {s}"),
+        OutLine::Note(s) => writeln!(std::io::stderr().lock(), "note: {s}"),
     };
     if r.is_err() {
         std::process::exit(0);

@@ -12,7 +12,7 @@ fn run(s: &mut Session, text: &str) -> (Vec<String>, Vec<String>) {
     s.run_script(text, "test.gw", &mut |l| match l {
         OutLine::Result(r) => lines.push(r.clone()),
         OutLine::Warning(w) => warnings.push(w.clone()),
-        OutLine::Info(_) => {}
+        OutLine::Info(_) | OutLine::Note(_) => {}
     })
     .unwrap_or_else(|d| panic!("{d}"));
     (lines, warnings)

@@ -9,7 +9,9 @@ use guideway::session::{OutLine, Session};
 fn run(s: &mut Session, text: &str) -> Result<Vec<String>, Diagnostic> {
     let mut lines = Vec::new();
     s.run_script(text, "t.gw", &mut |l| match l {
-        OutLine::Result(r) | OutLine::Warning(r) | OutLine::Info(r) => lines.push(r.clone()),
+        OutLine::Result(r) | OutLine::Warning(r) | OutLine::Note(r) | OutLine::Info(r) => {
+            lines.push(r.clone())
+        }
     })?;
     Ok(lines)
 }

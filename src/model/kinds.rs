@@ -513,7 +513,7 @@ const VIADUCT_KEYS: &[KeySpec] = &[
     int("spans", 5, 1, 200, "number of spans"),
     num("start", L, "m", Def::Num(0.0), 0.0, INF, "arc position of the first span's start on the route"),
     num("span", L, "m", Def::Num(24.768), 1.0, 200.0, "span length (SML: 8 functional units of 3.096 m)"),
-    choice("girder", &["sml", "sml-light", "shell", "user"], Def::Word("sml"), "girder section: calibrated SML equivalent beam (12.6 t/m), the lighter 7 t/m reading, shell (the SML box girder as flat shells: 1.6 m deep, 2.8 m top slab, slabs 0.40/0.30 m, webs 0.40 m, 7.1 t/m, f1 about 6 Hz; deck[n].* channels; steps with method=substructure by default), or user"),
+    choice("girder", &["sml", "sml-light", "shell", "user"], Def::Word("sml"), "girder section: calibrated SML equivalent beam (12.6 t/m), the lighter 7 t/m reading, shell (the SML box girder as flat shells: 1.6 m deep, 2.8 m top slab, slabs 0.40/0.30 m, webs 0.40 m, 7.1 t/m, f1 about 6 Hz; deck[n].* channels; steps with method=substructure by default; its deck accelerations need solver dt=1e-4 s, see help solver), or user"),
     choice("mesh", &["fine", "coarse"], Def::Word("fine"), "shell girder mesh: fine (0.35 m across, 2 elements per bracket pitch) or coarse (0.7 m, 1 per pitch: faster, softer local deck)"),
     num("mass", MPL, "t/m", Def::None, 0.0, INF, "user girder mass per length"),
     num("ei", EI, "N*m^2", Def::None, 0.0, INF, "user girder vertical bending stiffness"),
@@ -744,7 +744,7 @@ const SOLVER_KEYS: &[KeySpec] = &[
         Kind::Irregularity,
         "guideway irregularities (default: the last defined)",
     ),
-    num("dt", T, "s", Def::Num(1e-4), 1e-8, 1.0, "time step (resolve the pole-passing frequency v/0.258 m with about 10 steps per period: 2e-4 s at 430 km/h, 3e-4 s at 300 km/h)"),
+    num("dt", T, "s", Def::Num(1e-4), 1e-8, 1.0, "time step (resolve the pole-passing frequency v/0.258 m with about 10 steps per period: 2e-4 s at 430 km/h, 3e-4 s at 300 km/h; that gives displacements, but the deck and girder accelerations of a shell girder above a few hundred Hz need 1e-4 s, and a run with girder=shell above 1e-4 s prints a note saying so)"),
     choice(
         "method",
         &["newmark", "hht", "generalised-alpha", "central"],

@@ -38,6 +38,9 @@ pub enum OutLine {
     Info(String),
     /// Something the user should know about: always shown (on stderr).
     Warning(String),
+    /// A caveat on the results' accuracy, not an error ("note: …"): always shown (on
+    /// stderr), like a warning, because `--quiet` keeps what bears on the numbers.
+    Note(String),
 }
 
 /// The failure of one command.

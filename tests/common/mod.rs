@@ -70,7 +70,9 @@ pub fn run(s: &mut Session, text: &str) -> Vec<String> {
 pub fn run_all(s: &mut Session, text: &str) -> Result<Vec<String>, guideway::lang::Diagnostic> {
     let mut lines = Vec::new();
     s.run_script(text, "t.gw", &mut |l| match l {
-        OutLine::Result(r) | OutLine::Warning(r) | OutLine::Info(r) => lines.push(r.clone()),
+        OutLine::Result(r) | OutLine::Warning(r) | OutLine::Note(r) | OutLine::Info(r) => {
+            lines.push(r.clone())
+        }
     })?;
     Ok(lines)
 }

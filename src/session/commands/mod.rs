@@ -10,6 +10,7 @@ mod objects;
 mod plotting;
 mod query;
 pub mod run;
+mod shell_step_note;
 mod signal;
 mod sink;
 mod sweep;

@@ -324,6 +324,9 @@ fn ensure_run(s: &mut Session, fresh: bool, out: &mut Vec<OutLine>) -> Result<()
                 format::num(every)
             )));
         }
+        if let Some(note) = super::shell_step_note::coarse_shell_step(&run) {
+            out.push(OutLine::Note(note));
+        }
         if let Some(t) = run.settled {
             out.push(OutLine::Info(format!(
                 "the train starts on a curve: it settled there for {} s before t = 0 (curve loads ramped in, frames at the start speed, not moving along)",
