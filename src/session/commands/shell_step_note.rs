@@ -26,7 +26,7 @@ pub(super) fn coarse_shell_step(run: &ActiveRun) -> Option<String> {
         return None;
     }
     Some(format!(
-        "viaduct {} has a shell girder and the solver steps at dt = {} s: shell-deck and girder accelerations above a few hundred Hz (the 463 and 926 Hz pole-passing lines at 430 km/h) are not converged at this step (SML shell study, girder[2].sensor.az peak: 3.92 m/s^2 at 2e-4 s against 4.88 m/s^2 at 1e-4 s, same damping law; damping=sml is calibrated at 1e-4 s); displacements are converged at 2e-4 s. For deck accelerations: solver dt=1e-4 s",
+        "viaduct {} has a shell girder and the solver steps at dt = {} s: shell-deck and girder accelerations above a few hundred Hz (the 463 and 926 Hz pole-passing lines at 430 km/h) are not converged at this step (SML shell study, girder[2].sensor.az peak: 3.56 m/s^2 at 2e-4 s against 3.94 m/s^2 at 1e-4 s with damping=sml, which is calibrated at 1e-4 s); displacements are converged at 2e-4 s. For deck accelerations: solver dt=1e-4 s",
         viaduct.name,
         format::num(dt)
     ))
