@@ -78,91 +78,47 @@ macro_rules! dispatch {
     }};
 }
 
-macro_rules! sym_packed {
-    ($t:ty, $w:literal, $from:expr, $body:ident, $avx512:path, $avx:ident) => {
-        impl SymPacked<$t> {
-            /// The lower triangle of `a` (square; its upper triangle is ignored).
-            pub fn lower_of(a: &DMatrix<f64>) -> Self {
-                let n = a.nrows();
-                let mut data = Vec::with_capacity(n * (n + 1) / 2);
-                for j in 0..n {
-                    data.extend(a.column(j).iter().skip(j).map(|&x| $from(x)));
-                }
-                SymPacked { n, data }
-            }
-
-            /// y = A x for the k columns of x (both n × k, column-major).
-            #[cfg(test)]
-            pub fn mul_cols(&self, x: &[$t], y: &mut [$t]) {
-                y.iter_mut().for_each(|v| *v = 0.0);
-                self.add_mul_cols(0..self.n, x, y);
-            }
-
-            /// y += A_J x: the part of A x from the matrix columns J and, by symmetry,
-            /// the rows J above the diagonal (so disjoint J that cover 0..n add up to
-            /// A x; [`SymPacked::half_split`] balances two of them).
-            pub fn add_mul_cols(&self, cols: std::ops::Range<usize>, x: &[$t], y: &mut [$t]) {
-                let n = self.n;
-                assert!(n > 0 && x.len() == y.len() && x.len().is_multiple_of(n));
-                assert!(cols.start <= cols.end && cols.end <= n);
-                assert_eq!(self.data.len(), n * (n + 1) / 2);
-                let (j0, j1) = (cols.start, cols.end);
-                dispatch!($avx512, $avx, $body, n, j0, j1, &self.data, x, y);
-            }
-        }
-
-        #[inline(always)]
-        fn $body(
-            n: usize,
-            j0: usize,
-            j1: usize,
-            data: &[$t],
-            x: &[$t],
-            y: &mut [$t],
-            fma: impl Fn($t, $t, $t) -> $t,
-        ) {
-            let mut off = packed_offset(n, j0);
-            for j in j0..j1 {
-                let col = &data[off..off + n - j];
-                off += n - j;
-                for (xc, yc) in x.chunks_exact(n).zip(y.chunks_exact_mut(n)) {
-                    let xj = xc[j];
-                    // Below the diagonal: y[i] += A[i, j] x[j] and, by symmetry,
-                    // y[j] += A[i, j] x[i].
-                    let below =
-                        axpy_dot::<_, $w>(&mut yc[j + 1..], &col[1..], xj, &xc[j + 1..], &fma);
-                    yc[j] = fma(col[0], xj, yc[j] + below);
-                }
-            }
-        }
-
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2,fma")]
-        unsafe fn $avx(n: usize, j0: usize, j1: usize, data: &[$t], x: &[$t], y: &mut [$t]) {
-            $body(n, j0, j1, data, x, y, <$t>::mul_add)
-        }
-    };
-}
-
-sym_packed!(
-    f32,
-    16,
-    |x: f64| x as f32,
-    sym_body_f32,
-    avx512::sym_f32,
-    sym_avx_f32
-);
-
 impl SymPacked<f32> {
+    /// The lower triangle of `a` (square; its upper triangle is ignored), rounded.
+    pub fn lower_of(a: &DMatrix<f64>) -> Self {
+        let n = a.nrows();
+        let mut data = Vec::with_capacity(n * (n + 1) / 2);
+        for j in 0..n {
+            data.extend(a.column(j).iter().skip(j).map(|&x| x as f32));
+        }
+        SymPacked { n, data }
+    }
+
+    /// y = A x for the k columns of x (both n × k, column-major).
+    #[cfg(test)]
+    pub fn mul_cols(&self, x: &[f32], y: &mut [f32]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        self.add_mul_cols(0..self.n, x, y);
+    }
+
+    /// y += A_J x in single precision: the part of A x from the matrix columns J and, by
+    /// symmetry, the rows J above the diagonal (so disjoint J that cover 0..n add up to
+    /// A x; [`SymPacked::half_split`] balances two of them).
+    pub fn add_mul_cols(&self, cols: std::ops::Range<usize>, x: &[f32], y: &mut [f32]) {
+        let (n, j0, j1) = self.checked(&cols, x.len(), y.len());
+        dispatch!(
+            avx512::sym_f32,
+            sym_avx_f32,
+            sym_body_f32,
+            n,
+            j0,
+            j1,
+            &self.data,
+            x,
+            y
+        );
+    }
+
     /// y += A_J x as [`SymPacked::add_mul_cols`], for double-precision x and y: the
     /// single-precision entries are widened exactly, so this is the product of a fixed
     /// double-precision matrix (the stored one) in double-precision arithmetic.
     pub fn add_mul_cols_wide(&self, cols: std::ops::Range<usize>, x: &[f64], y: &mut [f64]) {
-        let n = self.n;
-        assert!(n > 0 && x.len() == y.len() && x.len().is_multiple_of(n));
-        assert!(cols.start <= cols.end && cols.end <= n);
-        assert_eq!(self.data.len(), n * (n + 1) / 2);
-        let (j0, j1) = (cols.start, cols.end);
+        let (n, j0, j1) = self.checked(&cols, x.len(), y.len());
         dispatch!(
             avx512::sym_wide,
             sym_avx_wide,
@@ -175,6 +131,60 @@ impl SymPacked<f32> {
             y
         );
     }
+
+    /// (n, first column, end column) after checking the lengths the kernels rely on.
+    fn checked(
+        &self,
+        cols: &std::ops::Range<usize>,
+        nx: usize,
+        ny: usize,
+    ) -> (usize, usize, usize) {
+        let n = self.n;
+        assert!(n > 0 && nx == ny && nx.is_multiple_of(n));
+        assert!(cols.start <= cols.end && cols.end <= n);
+        assert_eq!(self.data.len(), n * (n + 1) / 2);
+        (n, cols.start, cols.end)
+    }
+}
+
+/// The packed symmetric product y += A_J x for entries of type A widened to T, with W
+/// independent partial sums.
+#[inline(always)]
+fn sym_body<A: Copy, T, const W: usize>(
+    (n, j0, j1): (usize, usize, usize),
+    data: &[A],
+    x: &[T],
+    y: &mut [T],
+    widen: impl Fn(A) -> T,
+    fma: impl Fn(T, T, T) -> T,
+) where
+    T: Copy + Default + std::ops::Add<Output = T>,
+{
+    let mut off = packed_offset(n, j0);
+    for j in j0..j1 {
+        let col = &data[off..off + n - j];
+        off += n - j;
+        for (xc, yc) in x.chunks_exact(n).zip(y.chunks_exact_mut(n)) {
+            let xj = xc[j];
+            // Below the diagonal: y[i] += A[i, j] x[j] and, by symmetry, y[j] += A[i, j] x[i].
+            let below =
+                axpy_dot::<A, T, W>(&mut yc[j + 1..], &col[1..], xj, &xc[j + 1..], &widen, &fma);
+            yc[j] = fma(widen(col[0]), xj, yc[j] + below);
+        }
+    }
+}
+
+#[inline(always)]
+fn sym_body_f32(
+    n: usize,
+    j0: usize,
+    j1: usize,
+    data: &[f32],
+    x: &[f32],
+    y: &mut [f32],
+    fma: impl Fn(f32, f32, f32) -> f32,
+) {
+    sym_body::<f32, f32, 16>((n, j0, j1), data, x, y, |a| a, fma)
 }
 
 #[inline(always)]
@@ -187,21 +197,13 @@ fn sym_body_wide(
     y: &mut [f64],
     fma: impl Fn(f64, f64, f64) -> f64,
 ) {
-    let mut off = packed_offset(n, j0);
-    for j in j0..j1 {
-        let col = &data[off..off + n - j];
-        off += n - j;
-        for (xc, yc) in x.chunks_exact(n).zip(y.chunks_exact_mut(n)) {
-            let xj = xc[j];
-            let mut below = 0.0;
-            for i in 1..n - j {
-                let a = f64::from(col[i]);
-                yc[j + i] = fma(a, xj, yc[j + i]);
-                below = fma(a, xc[j + i], below);
-            }
-            yc[j] = fma(f64::from(col[0]), xj, yc[j] + below);
-        }
-    }
+    sym_body::<f32, f64, 8>((n, j0, j1), data, x, y, f64::from, fma)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn sym_avx_f32(n: usize, j0: usize, j1: usize, data: &[f32], x: &[f32], y: &mut [f32]) {
+    sym_body_f32(n, j0, j1, data, x, y, f32::mul_add)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -210,14 +212,15 @@ unsafe fn sym_avx_wide(n: usize, j0: usize, j1: usize, data: &[f32], x: &[f64], 
     sym_body_wide(n, j0, j1, data, x, y, f64::mul_add)
 }
 
-/// y += s a, returning a · x (W independent partial sums so the adds do not wait on
-/// each other).
+/// y += s a, returning a · x, for a widened from A (W independent partial sums so the
+/// adds do not wait on each other).
 #[inline(always)]
-fn axpy_dot<T, const W: usize>(
+fn axpy_dot<A: Copy, T, const W: usize>(
     y: &mut [T],
-    a: &[T],
+    a: &[A],
     s: T,
     x: &[T],
+    widen: &impl Fn(A) -> T,
     fma: &impl Fn(T, T, T) -> T,
 ) -> T
 where
@@ -229,8 +232,9 @@ where
     let mut xc = x.chunks_exact(W);
     for ((yv, av), xv) in (&mut yc).zip(&mut ac).zip(&mut xc) {
         for l in 0..W {
-            yv[l] = fma(av[l], s, yv[l]);
-            acc[l] = fma(av[l], xv[l], acc[l]);
+            let a = widen(av[l]);
+            yv[l] = fma(a, s, yv[l]);
+            acc[l] = fma(a, xv[l], acc[l]);
         }
     }
     let mut tail = T::default();
@@ -240,8 +244,9 @@ where
         .zip(ac.remainder())
         .zip(xc.remainder())
     {
-        *yv = fma(av, s, *yv);
-        tail = fma(av, xv, tail);
+        let a = widen(av);
+        *yv = fma(a, s, *yv);
+        tail = fma(a, xv, tail);
     }
     acc.iter().fold(tail, |a, &b| a + b)
 }
@@ -510,11 +515,17 @@ mod tests {
                 let mut yw = vec![0.0; n * k];
                 wide.add_mul_cols_wide(0..js, x.as_slice(), &mut yw);
                 wide.add_mul_cols_wide(js..n, x.as_slice(), &mut yw);
-                for (u, v) in yw.iter().zip(want.iter()) {
+                // The portable body (what a CPU without AVX2 runs) on the same product.
+                let mut yb = vec![0.0; n * k];
+                sym_body_wide(n, 0, n, &wide.data, x.as_slice(), &mut yb, |a, b, c| {
+                    a * b + c
+                });
+                for ((u, b), v) in yw.iter().zip(&yb).zip(want.iter()) {
                     assert!(
                         (u - v).abs() <= 1e-13 * (1.0 + v.abs()),
                         "wide n {n}: {u} vs {v}"
                     );
+                    assert!((b - v).abs() <= 1e-13 * (1.0 + v.abs()), "portable n {n}");
                 }
             }
         }
@@ -529,10 +540,13 @@ mod tests {
             let x = DMatrix::from_fn(n, k, |i, c| (i as f64 + 2.0 * c as f64).cos());
             let mut d = vec![0.0; k];
             dot_cols(&a32, x.as_slice(), &mut d);
+            let mut d_portable = vec![0.0; k];
+            dot_cols_body(&a32, x.as_slice(), &mut d_portable, |a, b, c| a * b + c);
             let av = nalgebra::DVector::from_column_slice(&a);
             for c in 0..k {
                 let want = av.dot(&x.column(c));
                 assert!((d[c] - want).abs() <= 1e-13 * (1.0 + want.abs()));
+                assert!((d_portable[c] - want).abs() <= 1e-13 * (1.0 + want.abs()));
             }
             let s = [0.5, -1.0, 2.0, 0.25];
             let mut y = x.as_slice().to_vec();
