@@ -87,7 +87,7 @@ struct Group {
     /// are differences of stored values), so its rounding (1e-7 of a ~1e-5 m local
     /// deflection) stays far below the coupling tolerance; it halves the memory traffic
     /// of the per-trial products. H, whose result feeds the Newmark velocity recursion,
-    /// stays in double precision.
+    /// is multiplied in double precision (see `h`); R in single.
     r32: Option<SymPacked<f32>>,
     /// Z = Ψ_r − Φ_r D⁻¹ G (n_r × n_bl), G = (c_m + c_d α) M_qb.
     z: DMatrix<f64>,
