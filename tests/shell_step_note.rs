@@ -98,3 +98,20 @@ fn the_note_reaches_stderr_with_quiet_and_stdout_stays_empty() {
     );
     assert!(out.stdout.is_empty());
 }
+
+#[test]
+fn a_sweep_of_shell_runs_shows_the_note_once() {
+    // Two points, each a run of three steps on the coarse shell span: the scratch runs'
+    // notes reach the sweep's output, the same text once.
+    let (n, _) = notes(&format!(
+        "{}solver duration=0.6 ms\nsweep T.speed [400 km/h, 420 km/h] -> min girder[1].mid.uz\n",
+        shell("2e-4 s")
+    ));
+    assert_eq!(n.len(), 1, "{n:?}");
+    assert!(n[0].contains("not converged"), "{}", n[0]);
+    let (none, _) = notes(&format!(
+        "{}solver duration=0.6 ms\nsweep T.speed [400 km/h, 420 km/h] -> min girder[1].mid.uz\n",
+        shell("1e-4 s")
+    ));
+    assert!(none.is_empty(), "{none:?}");
+}

@@ -221,15 +221,15 @@ fn with_value(model: &Model, t: &Target, p: &Point) -> Result<Model, CommandErro
     Ok(m)
 }
 
+/// The outputs of one sweep point, and the notes its run printed.
+type PointResult = Result<(Vec<(f64, String)>, Vec<String>), CommandError>;
+
 /// Run one value on a scratch session and evaluate the outputs. The scratch session
 /// shares the sweep's cancel flag (Ctrl-C stops every run); the run is dispatched
-/// directly, because `Session::execute` would clear that flag.
-fn run_one(
-    model: Model,
-    outputs: &[Output<'_>],
-    dry: bool,
-    cancel: &CancelToken,
-) -> Result<Vec<(f64, String)>, CommandError> {
+/// directly, because `Session::execute` would clear that flag. Its notes (e.g. that a
+/// shell deck's accelerations are not converged at the step) are returned, so that the
+/// sweep can show them: the rest of the scratch session's output is dropped.
+fn run_one(model: Model, outputs: &[Output<'_>], dry: bool, cancel: &CancelToken) -> PointResult {
     let mut s = Session::new();
     s.state.model = model;
     s.dry_run = dry;
@@ -243,16 +243,48 @@ fn run_one(
     if cancel.is_cancelled() {
         return Err(CommandError::new("cancelled"));
     }
+    let notes = out
+        .iter()
+        .filter_map(|l| match l {
+            OutLine::Note(n) => Some(n.clone()),
+            _ => None,
+        })
+        .collect();
     if dry {
-        return Ok(vec![(f64::NAN, String::new()); outputs.len()]);
+        return Ok((vec![(f64::NAN, String::new()); outputs.len()], notes));
     }
-    outputs
+    let values = outputs
         .iter()
         .map(|o| {
             let q = evaluate(&s, &o.req, o.req.targets[0])?;
             Ok((q[0].value, q[0].unit.clone()))
         })
-        .collect()
+        .collect::<Result<_, CommandError>>()?;
+    Ok((values, notes))
+}
+
+/// Each distinct note of the points, once, in point order (deterministic whatever order
+/// the parallel runs finished in), and the points' outputs.
+fn split_notes(
+    results: Vec<PointResult>,
+    out: &mut Vec<OutLine>,
+) -> Vec<Result<Vec<(f64, String)>, CommandError>> {
+    let mut seen: Vec<String> = Vec::new();
+    let values = results
+        .into_iter()
+        .map(|r| {
+            r.map(|(v, notes)| {
+                for n in notes {
+                    if !seen.contains(&n) {
+                        seen.push(n);
+                    }
+                }
+                v
+            })
+        })
+        .collect();
+    out.extend(seen.into_iter().map(OutLine::Note));
+    values
 }
 
 /// `shard=K shards=N` (or `shard="K/N"`) → the K-th (1-based) of N contiguous blocks.
@@ -445,7 +477,7 @@ pub fn sweep(
     let total = models.len();
     let progress = &mut s.progress;
     progress.start(&format!("sweep {}", target.label), total as f64);
-    let results: Vec<Result<Vec<(f64, String)>, CommandError>> = std::thread::scope(|scope| {
+    let results: Vec<PointResult> = std::thread::scope(|scope| {
         let work = scope.spawn(|| {
             models
                 .into_par_iter()
@@ -466,6 +498,7 @@ pub fn sweep(
         work.join().expect("sweep worker")
     });
     progress.finish();
+    let results = split_notes(results, out);
     // A cancelled sweep keeps the points it finished (the others are left out).
     let cancelled = cancel.is_cancelled();
     let (pts, results): (Vec<&Point>, Vec<_>) = if cancelled {
