@@ -316,16 +316,7 @@ impl Stepper for DirectNewmark {
             return;
         }
         let now = self.current();
-        for p in 0..self.poles.len() {
-            // A pole sharing an earlier pole's place reads the same rail.
-            let first = self.poles.first_at(p);
-            let state = if first < p {
-                out[first]
-            } else {
-                self.pole_state(p, now)
-            };
-            out.push(state);
-        }
+        self.poles.read_states(|p| self.pole_state(p, now), out);
     }
 
     fn probe(&self, rows: &ProbeRows) -> ProbeState {

@@ -131,11 +131,10 @@ impl PoleWeights {
         self.sums = sums;
     }
 
-    /// The first pole at pole `p`'s place (`p` itself, or an earlier pole whose rail
-    /// values it shares).
-    #[inline]
-    pub fn first_at(&self, p: usize) -> usize {
-        self.places.first(p)
+    /// Each pole's value into `out`: `own(p)` for the first pole at a place, shared by
+    /// the others there ([`SharedPlaces::read`]).
+    pub fn read_states<T: Copy>(&self, own: impl FnMut(usize) -> T, out: &mut Vec<T>) {
+        self.places.read(own, out);
     }
 
     /// Rail (y, z) of pole `p` for two vectors (displacement and velocity) in one pass.

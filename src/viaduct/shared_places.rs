@@ -57,6 +57,20 @@ impl SharedPlaces {
         self.first.iter().enumerate().any(|(p, &f)| f as usize != p)
     }
 
+    /// Each pole's value into `out`: `own(p)` for the first pole at a place, the first
+    /// one's value for the others (they read the same rail there).
+    pub fn read<T: Copy>(&self, mut own: impl FnMut(usize) -> T, out: &mut Vec<T>) {
+        out.clear();
+        for (p, &f) in self.first.iter().enumerate() {
+            let v = if (f as usize) < p {
+                out[f as usize]
+            } else {
+                own(p)
+            };
+            out.push(v);
+        }
+    }
+
     /// Sum `load(p)` over the poles at each place into `sums[first]` (zero elsewhere;
     /// without shared places `sums[p]` is `load(p)`).
     pub fn sum_loads(&self, load: impl Fn(usize) -> [f64; 2], sums: &mut Vec<[f64; 2]>) {
@@ -95,6 +109,18 @@ mod tests {
             sums,
             vec![[3.0, 30.0], [5.0, 50.0], [2.0, 20.0], [0.0; 2], [0.0; 2]]
         );
+        // Only the first pole at a place is read; the others take its value.
+        let mut read = Vec::new();
+        let mut asked = Vec::new();
+        sp.read(
+            |p| {
+                asked.push(p);
+                10 * p
+            },
+            &mut read,
+        );
+        assert_eq!(asked, vec![0, 1, 2]);
+        assert_eq!(read, vec![0, 10, 20, 0, 10]);
         // A moved pole breaks the pattern; it is found again.
         let moved = |p: usize| {
             if p == 3 {

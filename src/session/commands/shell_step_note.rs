@@ -12,10 +12,13 @@ use crate::sim::Coupling;
 const SHELL_DT_MAX: f64 = 1.0001e-4;
 
 /// The note for a run whose viaduct has a shell girder stepped above [`SHELL_DT_MAX`],
-/// or `None`. Why 1e-4 s: at 2e-4 s average acceleration lowers a 926 Hz mode's
-/// frequency by 9.4 % (tan(ω̃h/2) = ωh/2), which detunes the lightly damped local deck
-/// modes beside the pole-passing lines; displacements, carried by the 6 Hz bending mode
-/// with about 800 steps per period, are not affected.
+/// or `None`. Why 1e-4 s: at 2e-4 s the pole-passing lines are sampled at 10.8 and 5.4
+/// steps per period, and average acceleration lowers a 926 Hz mode's frequency by 9.4 %
+/// (tan(ω̃h/2) = ωh/2), detuning the lightly damped local deck modes beside the lines.
+/// Correcting the modal frequencies alone (pre-warped modes) does not close the gap
+/// (4.26 m/s² at 2e-4 s against 3.94 at 1e-4 s), so the step itself must be finer.
+/// Displacements, carried by the 6 Hz bending mode with about 800 steps per period, are
+/// not affected.
 pub(super) fn coarse_shell_step(run: &ActiveRun) -> Option<String> {
     let dt = run.sim.opts.dt;
     if run.sim.opts.coupling == Coupling::Rigid || dt <= SHELL_DT_MAX {

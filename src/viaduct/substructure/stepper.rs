@@ -91,15 +91,40 @@ struct Group {
     r32: Option<SymPacked<f32>>,
     /// Z = Ψ_r − Φ_r D⁻¹ G (n_r × n_bl), G = (c_m + c_d α) M_qb.
     z: DMatrix<f64>,
-    /// Φ_r rounded to single precision (n_r × n_m, column-major), and the same values in
-    /// double precision. Every use in the integration (H, Z, the modal forces Φ_rᵀ g,
-    /// the rail motion Φ_r q, the statics) takes these, so the reduced model is exactly
-    /// the one whose rail-row shapes differ from the computed ones by the rounding (a
-    /// relative 6e-8, the precision the stored full shapes Φ already have): consistent,
-    /// symmetric, nothing that accumulates. The commit's pass over Φ_r, which is bound
-    /// by reading it, then reads half the bytes.
+    /// Φ_r rounded to single precision (n_r × n_m, column-major). Every use in the
+    /// integration (H, Z, the modal forces Φ_rᵀ g, the rail motion Φ_r q, the statics)
+    /// takes these values, so the reduced model is exactly the one whose rail-row shapes
+    /// differ from the computed ones by the rounding (a relative 6e-8, the precision the
+    /// stored full shapes Φ already have): consistent, symmetric, nothing that
+    /// accumulates. The commit's pass over Φ_r, which is bound by reading it, then reads
+    /// half the bytes.
     phi32: Vec<f32>,
-    phi_r: DMatrix<f64>,
+}
+
+impl Group {
+    /// The rounded Φ_r in double precision (set-up and statics only).
+    fn phi_r(&self) -> DMatrix<f64> {
+        let r = &self.red.phi_r;
+        DMatrix::from_iterator(
+            r.nrows(),
+            r.ncols(),
+            self.phi32.iter().map(|&x| f64::from(x)),
+        )
+    }
+
+    /// The spans of the group with rail forces (positions in `spans`) and their forces
+    /// side by side (n_r × loaded, column-major): a span without a pole has g = 0, so its
+    /// products with H, R, Z and Φ_r are zero and need not be formed.
+    fn loaded(&self, states: &[SpanState]) -> (Vec<usize>, Vec<f64>) {
+        let loaded: Vec<usize> = (0..self.spans.len())
+            .filter(|&c| states[self.spans[c]].g.iter().any(|&x| x != 0.0))
+            .collect();
+        let gm = loaded
+            .iter()
+            .flat_map(|&c| states[self.spans[c]].g.iter().copied())
+            .collect();
+        (loaded, gm)
+    }
 }
 
 /// State of one span.
@@ -331,7 +356,6 @@ impl SubstructureStepper {
                 r32,
                 z,
                 phi32,
-                phi_r,
             });
         }
         // Interface matrices.
@@ -524,19 +548,13 @@ impl SubstructureStepper {
         let forces = advance || rho != 0.0;
         let span_group = &self.span_group;
         for (gi, g) in self.groups.iter().enumerate() {
-            let (nr, m, k) = (g.phi_r.nrows(), g.phi_r.ncols(), g.spans.len());
+            let (nr, m, k) = (g.red.phi_r.nrows(), g.red.phi_r.ncols(), g.spans.len());
             // Only the loaded spans have modal forces (the others' dot products are 0).
-            let loaded: Vec<usize> = if forces {
-                (0..g.spans.len())
-                    .filter(|&c| self.committed[g.spans[c]].g.iter().any(|&x| x != 0.0))
-                    .collect()
+            let (loaded, gm) = if forces {
+                g.loaded(&self.committed)
             } else {
-                Vec::new()
+                (Vec::new(), Vec::new())
             };
-            let gm: Vec<f64> = loaded
-                .iter()
-                .flat_map(|&c| self.committed[g.spans[c]].g.iter().copied())
-                .collect();
             // The modes in two halves, one per core, each with its own part of p.
             let mid = m / 2;
             let (mut lo, mut hi) = (Vec::with_capacity(k), Vec::with_capacity(k));
@@ -696,7 +714,7 @@ impl ModePass<'_> {
     /// Φ_r D⁻¹ h_q into `pm` (n_r × k).
     fn run(&self, lo: usize, rows: &mut [ModeRows<'_>], pm: &mut [f64]) {
         let (g, nm) = (self.g, self.nm);
-        let nr = g.phi_r.nrows();
+        let nr = g.red.phi_r.nrows();
         let count = rows.first().map_or(0, |r| r.q.len());
         let (mut fq, mut dh) = (vec![0.0; rows.len()], vec![0.0; rows.len()]);
         let mut fl = vec![0.0; self.loaded.len()];
@@ -799,24 +817,17 @@ impl Stepper for SubstructureStepper {
         let nb = fb.len();
         let mut zb = DVector::from_vec(fb);
         let nm = self.nm;
-        // Per group: H g and R g for all its spans (n_r × k each, column-major). A span
-        // without a pole has g = 0 and so H g = R g = 0: only the loaded spans' columns
-        // enter the products (about 3 of 5 spans on average over a train's crossing), and
-        // each column's arithmetic does not depend on the others', so skipping changes
-        // no result.
+        // Per group: H g and R g for all its spans (n_r × k each, column-major), from the
+        // loaded spans' columns only (about 3 of 5 over a train's crossing); each
+        // column's arithmetic does not depend on the others', so skipping changes no
+        // result.
         let mut outs: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(self.groups.len());
         for g in &self.groups {
             let nr = g.h.n();
             let k = g.spans.len();
-            let loaded: Vec<usize> = (0..k)
-                .filter(|&c| self.trial[g.spans[c]].g.iter().any(|&x| x != 0.0))
-                .collect();
+            let (loaded, gm) = g.loaded(&self.trial);
             let (mut oh, mut oc) = (vec![0.0; nr * k], vec![0.0; nr * k]);
             if !loaded.is_empty() {
-                let gm: Vec<f64> = loaded
-                    .iter()
-                    .flat_map(|&c| self.trial[g.spans[c]].g.iter().copied())
-                    .collect();
                 let (h, c) = loaded_products(g, &gm);
                 for (a, &c0) in loaded.iter().enumerate() {
                     oh[c0 * nr..(c0 + 1) * nr].copy_from_slice(&h[a * nr..(a + 1) * nr]);
@@ -900,7 +911,7 @@ impl Stepper for SubstructureStepper {
         };
         for s in 0..self.trial.len() {
             let group = &self.groups[self.span_group[s]];
-            let (g, phi_r) = (group.red.clone(), &group.phi_r);
+            let (g, phi_r) = (group.red.clone(), &group.phi_r());
             let b = &self.span_b[s];
             let ubl = DVector::from_fn(b.len(), |x, _| ub[b[x]]);
             let t = &mut self.trial[s];
@@ -949,24 +960,23 @@ impl Stepper for SubstructureStepper {
             out.extend(points.iter().map(|&(side, s)| self.rail_state(side, s)));
             return;
         }
-        for (p, shape) in self.poles.shapes.iter().enumerate() {
-            // A pole sharing an earlier pole's place reads the same rail.
-            let first = self.poles.places.first(p);
-            let state = match shape {
-                _ if first < p => out[first],
+        let shapes = &self.poles.shapes;
+        self.poles.places.read(
+            |p| match &shapes[p] {
                 None => RailState::default(),
                 Some((si, ci, cy, cz)) => {
                     let c = &self.viaduct.rails[*si].carriers[*ci];
                     let [disp, vel] = Viaduct::rail_values_with(c, cy, cz, [&self.xu, &self.xv]);
                     RailState { disp, vel }
                 }
-            };
-            out.push(state);
-        }
+            },
+            out,
+        );
     }
 
     fn probe(&self, rows: &ProbeRows) -> ProbeState {
         let h = self.nm.h;
+        let simd = crate::viaduct::kernels::simd_available();
         let mut st = ProbeState::default();
         for (d, row) in rows.rows.iter().enumerate() {
             for &(i, w) in row {
@@ -981,7 +991,6 @@ impl Stepper for SubstructureStepper {
                 let b = &self.span_b[s];
                 let pd = self.probe_dof(s, l);
                 let iface = |x: &[f64]| (0..b.len()).map(|k| pd.psi[k] * x[b[k]]).sum::<f64>();
-                let simd = crate::viaduct::kernels::simd_available();
                 let (q, qd) = dot2(simd, &pd.phi, &c.q, &c.qd);
                 let (qdd, _) = dot2(simd, &pd.phi, &c.qdd, &c.qdd);
                 st.disp[d] += w * (q + iface(&self.ub[0]));
