@@ -262,7 +262,9 @@ impl SpanReduction {
         let t1 = Instant::now();
         let nm = modes.len();
         let nb = matrices.k_ib.ncols();
-        let phi = DMatrix::from_column_slice(n, nm, &modes.shapes);
+        // The shapes move into Φ (no copy): at 914 modes of 9 784 DOFs a copy and the
+        // single-precision one beside it made a 179 MB spike, the process's peak.
+        let phi = DMatrix::from_vec(n, nm, modes.shapes);
         let m_qb = gemm_tn(phi.as_slice(), st.m_psi_ib.as_slice(), n);
         let rail = &matrices.rail;
         let nr = rail.len();
@@ -277,7 +279,11 @@ impl SpanReduction {
         let resid = DMatrix::from_fn(nr, nr, |r, c| {
             0.5 * (st.inv_rr[(r, c)] + st.inv_rr[(c, r)]) - kept[(r, c)]
         });
-        let phi = phi.map(|x| x as f32);
+        let phi = {
+            let single = phi.map(|x| x as f32);
+            drop(phi);
+            single
+        };
         let stats = ReductionStats {
             interior: n,
             boundary: nb,
