@@ -10,9 +10,13 @@
 //! find the helper still spinning. So the choice is made for the whole step: a run
 //! ([`ForkPolicy`], held by the simulation) times blocks of [`BLOCK`] steps with forks on
 //! and with forks off (exponential averages of the time per step), takes the faster, and
-//! after [`EXPLORE`] blocks × (slower / faster) (at most [`MAX_BACKOFF`] times) runs one
-//! block the other way to notice a change. The halves compute the same values either
-//! way, so the choice never changes a result.
+//! after [`EXPLORE`] blocks × (slower / faster) × a backoff runs one block the other way
+//! to notice a change. The backoff doubles each time such a block confirms the choice
+//! and falls back to 1 when it reverses it, so a run whose choice holds spends ever less
+//! of its time on the slower way: with forks 1.3× slower, one block in 10.4 costs 2.9 %
+//! of the run, and after a few confirmations one in 83 costs 0.4 % (the interval is at
+//! most [`MAX_INTERVAL`] blocks, 2 000–6 000 steps, a few seconds of a shell run). The
+//! halves compute the same values either way, so the choice never changes a result.
 
 use std::cell::Cell;
 use std::time::{Duration, Instant};
@@ -23,6 +27,8 @@ pub const BLOCK: usize = 50;
 pub const EXPLORE: usize = 8;
 /// The most that interval grows for a way that is much slower.
 pub const MAX_BACKOFF: f64 = 8.0;
+/// The longest interval between two runs of the slower way, blocks.
+pub const MAX_INTERVAL: f64 = 128.0;
 /// Weight of the newest block in the averages.
 const WEIGHT: f64 = 0.25;
 
@@ -48,6 +54,10 @@ pub struct ForkPolicy {
     since: usize,
     /// Average wall time per step, s: [inline, forked] (NaN: not timed yet).
     avg: [f64; 2],
+    /// Factor on the interval between runs of the slower way (doubled per confirmation).
+    backoff: f64,
+    /// The faster way before the block just run, when that block ran the slower way.
+    explored: Option<bool>,
 }
 
 impl Default for ForkPolicy {
@@ -58,6 +68,8 @@ impl Default for ForkPolicy {
             start: None,
             since: 0,
             avg: [f64::NAN; 2],
+            backoff: 1.0,
+            explored: None,
         }
     }
 }
@@ -104,10 +116,18 @@ impl ForkPolicy {
             return false;
         }
         let fork_faster = forked <= inline;
+        if let Some(before) = self.explored.take() {
+            self.backoff = if before == fork_faster {
+                self.backoff * 2.0
+            } else {
+                1.0
+            };
+        }
         let ratio = (forked.max(inline) / forked.min(inline).max(1e-12)).min(MAX_BACKOFF);
         self.since += 1;
-        if self.since as f64 >= EXPLORE as f64 * ratio {
+        if self.since as f64 >= (EXPLORE as f64 * ratio * self.backoff).min(MAX_INTERVAL) {
             self.since = 0;
+            self.explored = Some(fork_faster);
             return !fork_faster;
         }
         fork_faster
@@ -131,9 +151,19 @@ mod tests {
         p.record(true, 2e-3);
         assert!(!p.next_way(), "then inline is tried");
         p.record(false, 1e-3);
-        // Inline is twice as fast: taken, with a forked block every 16 blocks.
-        let forked = (0..160).filter(|_| p.next_way()).count();
-        assert_eq!(forked, 10);
+        // Inline is twice as fast: taken, with a forked block after 16 blocks, then
+        // (each confirming the choice) after 32, 64 and 128 blocks, at most.
+        let forked: Vec<usize> = (0..400).filter(|_| p.next_way()).collect();
+        assert_eq!(forked, [15, 47, 111, 239, 367]);
+        // A forked block that comes out faster reverses the choice and resets the backoff.
+        p.record(true, 0.2e-3);
+        p.record(true, 0.2e-3);
+        p.record(true, 0.2e-3);
+        p.record(true, 0.2e-3);
+        (p.since, p.explored) = (0, Some(false));
+        assert!(p.next_way(), "forks now win");
+        assert_eq!(p.backoff, 1.0);
+        p.avg = [1e-3, 2e-3];
         // The machine changes: forked blocks become faster and win.
         for _ in 0..20 {
             p.record(true, 0.5e-3);
