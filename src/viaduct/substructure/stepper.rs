@@ -909,14 +909,8 @@ impl ModePass<'_> {
             if !self.gm.is_empty() {
                 dot_block(cols, nr, self.gm, &mut fl[..b * kl]);
             }
+            self.modes(lo + i0, i0, b, &fl[..b * kl], rows, &mut dh[..b * k]);
             for q in 0..b {
-                self.mode(
-                    lo + i0 + q,
-                    i0 + q,
-                    &fl[q * kl..(q + 1) * kl],
-                    rows,
-                    &mut dh[q * k..(q + 1) * k],
-                );
                 for (a, &c) in self.awake.iter().enumerate() {
                     dha[q * ka + a] = dh[q * k + c];
                 }
@@ -928,35 +922,50 @@ impl ModePass<'_> {
         }
     }
 
-    /// Mode j (row i of `rows`) of every span, given its modal forces on the loaded
-    /// spans `fl`: the advance, the history h_q and dh[c] = D⁻¹ h_q per span.
-    fn mode(&self, j: usize, i: usize, fl: &[f64], rows: &mut [ModeRows<'_>], dh: &mut [f64]) {
+    /// Modes j0..j0 + b (rows i0..i0 + b of `rows`) of every span, given their modal
+    /// forces on the loaded spans `fl` (mode-major, `loaded.len()` per mode): the
+    /// advance, the history h_q and dh[q k + c] = D⁻¹ h_q. Span by span, so each span's
+    /// rows are contiguous runs of the block (the per-mode arithmetic is independent of
+    /// the order).
+    fn modes(
+        &self,
+        j0: usize,
+        i0: usize,
+        b: usize,
+        fl: &[f64],
+        rows: &mut [ModeRows<'_>],
+        dh: &mut [f64],
+    ) {
         let (g, nm) = (self.g, self.nm);
-        let fq = |c: usize| {
-            self.loaded
-                .iter()
-                .position(|&l| l == c)
-                .map_or(0.0, |x| fl[x])
-        };
+        let (kl, k) = (self.loaded.len(), rows.len());
         for (c, r) in rows.iter_mut().enumerate() {
-            let f = if self.gm.is_empty() { 0.0 } else { fq(c) };
-            if self.advance {
-                let q1 = g.dinv[j] * (f + r.hq[i] - r.gu[i]);
-                let (v1, a1) = nm.update(r.q[i], r.qd[i], r.qdd[i], q1);
-                r.q[i] = q1;
-                r.qd[i] = v1;
-                r.qdd[i] = a1;
+            let at = if self.gm.is_empty() {
+                None
+            } else {
+                self.loaded.iter().position(|&l| l == c)
+            };
+            for q in 0..b {
+                let (i, j) = (i0 + q, j0 + q);
+                let f = at.map_or(0.0, |x| fl[q * kl + x]);
+                if self.advance {
+                    let q1 = g.dinv[j] * (f + r.hq[i] - r.gu[i]);
+                    let (v1, a1) = nm.update(r.q[i], r.qd[i], r.qdd[i], q1);
+                    r.q[i] = q1;
+                    r.qd[i] = v1;
+                    r.qdd[i] = a1;
+                }
+                let xm = nm.mass_history(r.q[i], r.qd[i], r.qdd[i]);
+                let xc = nm.damping_history(r.q[i], r.qd[i], r.qdd[i]);
+                let mut h = xm + g.cq[j] * xc + r.coupling[i];
+                if self.rho != 0.0 {
+                    h += self.rho * (f - g.red.omega[j] * g.red.omega[j] * r.q[i]);
+                }
+                r.hq[i] = h;
+                r.xq[i] = xm + self.alpha * xc;
+                let d = g.dinv[j] * h;
+                dh[q * k + c] = d;
+                r.dh[i] = d;
             }
-            let xm = nm.mass_history(r.q[i], r.qd[i], r.qdd[i]);
-            let xc = nm.damping_history(r.q[i], r.qd[i], r.qdd[i]);
-            let mut h = xm + g.cq[j] * xc + r.coupling[i];
-            if self.rho != 0.0 {
-                h += self.rho * (f - g.red.omega[j] * g.red.omega[j] * r.q[i]);
-            }
-            r.hq[i] = h;
-            r.xq[i] = xm + self.alpha * xc;
-            dh[c] = g.dinv[j] * h;
-            r.dh[i] = dh[c];
         }
     }
 }
