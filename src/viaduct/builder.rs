@@ -425,7 +425,11 @@ impl Build<'_> {
             kb.add_element(&self.map, &dofs, |a, b| s.k * row[a].1 * row[b].1);
             cb.add_element(&self.map, &dofs, |a, b| s.c * row[a].1 * row[b].1);
         }
-        let (k, m, c_springs) = (kb.build(n), mb.build(n), cb.build(n));
+        // Three independent sorts, on the serial path before any span reduction starts.
+        let (k, (m, c_springs)) = rayon::join(
+            || kb.build(n),
+            || rayon::join(|| mb.build(n), || cb.build(n)),
+        );
         let (alpha, beta) = self.spec.damping.coefficients()?;
         let c = SymCsc::combine(&[(&m, alpha), (&k, beta), (&c_springs, 1.0)]);
         let rails = [Side::Left, Side::Right].map(|side| {

@@ -20,6 +20,8 @@ pub(crate) struct Basis {
     pub stalled: bool,
     /// Whether `kq` is kept (see [`Basis::without_k_images`]).
     keeps_kq: bool,
+    /// Most vectors held (the storage may have room for more: [`Basis::reused`]).
+    limit: usize,
 }
 
 impl Basis {
@@ -33,6 +35,7 @@ impl Basis {
             last: (0, 0),
             stalled: false,
             keeps_kq: true,
+            limit: cap,
         }
     }
 
@@ -48,7 +51,29 @@ impl Basis {
             last: (0, 0),
             stalled: false,
             keeps_kq: false,
+            limit: cap,
         }
+    }
+
+    /// Most vectors the basis holds.
+    pub fn limit(&self) -> usize {
+        self.limit
+    }
+
+    /// An empty basis of at most `cap` vectors in this one's storage (grown if needed): a
+    /// worker solving window after window keeps its pages, where fresh storage pays a
+    /// page fault per 4 kB written (2 × 75 MB for the largest shell-span window). Entries
+    /// beyond the new basis are stale but never read: every product reads the first
+    /// `dim` columns, and `append` writes each entry of Qᵀ K Q it extends.
+    pub fn reused(mut self, cap: usize) -> Self {
+        if cap > self.q.ncols() {
+            self.grow(cap);
+        }
+        self.dim = 0;
+        self.last = (0, 0);
+        self.stalled = false;
+        self.limit = cap;
+        self
     }
 
     /// M-orthogonalise `w` against the basis (block Gram–Schmidt twice, then within the
@@ -91,7 +116,7 @@ impl Basis {
             .collect();
         let mut mv = DVector::zeros(n);
         for (j, &norm0) in norms0.iter().enumerate() {
-            if self.dim >= self.q.ncols() {
+            if self.dim >= self.limit {
                 break;
             }
             let mut v = w.column(j).into_owned();
@@ -149,6 +174,7 @@ impl Basis {
             let old = std::mem::replace(mat, DMatrix::zeros(0, 0));
             *mat = old.resize(n, cap, 0.0);
         }
+        self.limit = cap;
     }
 }
 

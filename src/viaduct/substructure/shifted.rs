@@ -5,14 +5,15 @@
 
 use super::super::error::ViaductError;
 use super::super::sparse::SymCsc;
-use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::sparse::linalg::cholesky::supernodal::SupernodalLdltRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
-use faer::sparse::SparseColMat;
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
+use std::cell::RefCell;
 use std::sync::Arc;
 
 /// The pencil (K, M) of one substructure with its shared symbolic factorisation and the
@@ -22,7 +23,7 @@ pub struct Pencil<'a> {
     pub k: &'a SymCsc,
     pub m: &'a SymCsc,
     symbolic: Arc<SymbolicCholesky<usize>>,
-    pattern: SparseColMat<usize, f64>,
+    pattern: SymbolicSparseColMat<usize>,
     k_vals: Vec<f64>,
     m_vals: Vec<f64>,
 }
@@ -38,20 +39,26 @@ pub struct ShiftedFactor {
     pub below: usize,
 }
 
+thread_local! {
+    /// Factor storage given back by dropped factors, and the numeric factorisation's
+    /// scratch, kept per thread: a fine shell span's factor is 15 MB, and fresh memory
+    /// costs a page fault per 4 kB on first touch (36 factorisations per SML shell span).
+    static SPARE_VALUES: RefCell<Vec<Vec<f64>>> = const { RefCell::new(Vec::new()) };
+    static SCRATCH: RefCell<Option<(StackReq, MemBuffer)>> = const { RefCell::new(None) };
+}
+
+/// Spare factor storages kept per thread (a worker holds one window factor at a time
+/// and takes Sturm counts between windows).
+const KEEP_SPARE: usize = 2;
+
 impl<'a> Pencil<'a> {
     pub fn new(k: &'a SymCsc, m: &'a SymCsc) -> Result<Self, ViaductError> {
-        // `combine` keeps every entry of either matrix (zero sums included), so the three
-        // share one pattern.
-        let a = SymCsc::combine(&[(k, 1.0), (m, 1.0)]).lower_faer()?;
-        let kl = SymCsc::combine(&[(k, 1.0), (m, 0.0)]).lower_faer()?;
-        let ml = SymCsc::combine(&[(k, 0.0), (m, 1.0)]).lower_faer()?;
-        if kl.compute_nnz() != a.compute_nnz() || ml.compute_nnz() != a.compute_nnz() {
-            return Err(ViaductError::InvalidStep(
-                "inconsistent sparsity patterns of K and M".into(),
-            ));
-        }
+        let (pattern, k_vals, m_vals) = match lower_union(k, m) {
+            Some(parts) => parts,
+            None => lower_union_by_triplets(k, m)?,
+        };
         let symbolic = factorize_symbolic_cholesky(
-            a.symbolic(),
+            pattern.as_ref(),
             Side::Lower,
             SymmetricOrdering::Amd,
             Default::default(),
@@ -61,9 +68,9 @@ impl<'a> Pencil<'a> {
             k,
             m,
             symbolic: Arc::new(symbolic),
-            k_vals: kl.val().to_vec(),
-            m_vals: ml.val().to_vec(),
-            pattern: a,
+            pattern,
+            k_vals,
+            m_vals,
         })
     }
 
@@ -75,38 +82,136 @@ impl<'a> Pencil<'a> {
             .zip(&self.m_vals)
             .map(|(k, m)| k - sigma * m)
             .collect();
-        let shifted = SparseColMat::new(
-            self.pattern
-                .symbolic()
-                .to_owned()
-                .map_err(|_| ViaductError::InvalidStep("sparse pattern copy failed".into()))?,
-            vals,
-        );
+        let shifted = SparseColMatRef::new(self.pattern.as_ref(), &vals);
         let sym = &*self.symbolic;
-        let mut values = vec![0.0; sym.len_val()];
-        let mut buf =
-            MemBuffer::new(sym.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()));
-        sym.factorize_numeric_ldlt(
-            &mut values,
-            shifted.as_ref(),
-            Side::Lower,
-            LdltRegularization::default(),
-            Par::Seq,
-            MemStack::new(&mut buf),
-            Default::default(),
-        )
-        .map_err(|_| {
-            ViaductError::InvalidStep(format!("LDLᵀ of K − σM failed at σ = {sigma:e}"))
-        })?;
-        let below = negative_pivots(sym, &values);
-        Ok(ShiftedFactor {
+        let mut values = SPARE_VALUES
+            .with_borrow_mut(|spare| spare.pop())
+            .unwrap_or_default();
+        // Every entry is overwritten (faer clears the factor storage first).
+        values.resize(sym.len_val(), 0.0);
+        let req = sym.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default());
+        let done = SCRATCH.with_borrow_mut(|kept| {
+            let fits = |r: &StackReq| {
+                r.size_bytes() >= req.size_bytes() && r.align_bytes() >= req.align_bytes()
+            };
+            if !kept.as_ref().is_some_and(|(r, _)| fits(r)) {
+                *kept = Some((req, MemBuffer::new(req)));
+            }
+            let (_, buf) = kept.as_mut().expect("scratch was just made");
+            sym.factorize_numeric_ldlt(
+                &mut values,
+                shifted,
+                Side::Lower,
+                LdltRegularization::default(),
+                Par::Seq,
+                MemStack::new(buf),
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|_| ())
+        });
+        let factor = ShiftedFactor {
             symbolic: self.symbolic.clone(),
+            below: negative_pivots(sym, &values),
             values,
             n: self.k.n,
             sigma,
-            below,
-        })
+        };
+        done.map_err(|_| {
+            ViaductError::InvalidStep(format!("LDLᵀ of K − σM failed at σ = {sigma:e}"))
+        })?;
+        Ok(factor)
     }
+}
+
+impl Drop for ShiftedFactor {
+    fn drop(&mut self) {
+        let values = std::mem::take(&mut self.values);
+        SPARE_VALUES.with_borrow_mut(|spare| {
+            if spare.len() < KEEP_SPARE {
+                spare.push(values);
+            }
+        });
+    }
+}
+
+/// The lower triangles of K and M on their union pattern (every entry of either,
+/// zero sums included), merged column by column: (pattern, K values, M values). `None`
+/// when a column's rows are not strictly increasing (then the triplet path sorts).
+#[allow(clippy::type_complexity)]
+fn lower_union(
+    k: &SymCsc,
+    m: &SymCsc,
+) -> Option<(SymbolicSparseColMat<usize>, Vec<f64>, Vec<f64>)> {
+    let n = k.n;
+    let increasing = |a: &SymCsc| {
+        a.n == n
+            && (0..n).all(|c| {
+                let rows = &a.rows[a.col_ptr[c]..a.col_ptr[c + 1]];
+                rows.windows(2).all(|w| w[0] < w[1]) && rows.last().is_none_or(|&r| r < n)
+            })
+    };
+    if !increasing(k) || !increasing(m) {
+        return None;
+    }
+    let cap = k.rows.len().max(m.rows.len());
+    let (mut col_ptr, mut rows) = (Vec::with_capacity(n + 1), Vec::with_capacity(cap));
+    let (mut kv, mut mv) = (Vec::with_capacity(cap), Vec::with_capacity(cap));
+    col_ptr.push(0);
+    for c in 0..n {
+        // The lower part of each column: rows ≥ c (sorted, so a suffix).
+        let lower = |a: &SymCsc| {
+            let range = a.col_ptr[c]..a.col_ptr[c + 1];
+            let skip = a.rows[range.clone()].partition_point(|&r| r < c);
+            range.start + skip..range.end
+        };
+        let (mut p, pe) = (lower(k).start, lower(k).end);
+        let (mut q, qe) = (lower(m).start, lower(m).end);
+        while p < pe || q < qe {
+            let rk = if p < pe { k.rows[p] } else { usize::MAX };
+            let rm = if q < qe { m.rows[q] } else { usize::MAX };
+            let r = rk.min(rm);
+            rows.push(r);
+            kv.push(if rk == r { k.vals[p] } else { 0.0 });
+            mv.push(if rm == r { m.vals[q] } else { 0.0 });
+            p += usize::from(rk == r);
+            q += usize::from(rm == r);
+        }
+        col_ptr.push(rows.len());
+    }
+    Some((
+        SymbolicSparseColMat::new_checked(n, n, col_ptr, None, rows),
+        kv,
+        mv,
+    ))
+}
+
+/// [`lower_union`] through triplet assembly, for matrices whose columns are not sorted.
+#[allow(clippy::type_complexity)]
+fn lower_union_by_triplets(
+    k: &SymCsc,
+    m: &SymCsc,
+) -> Result<(SymbolicSparseColMat<usize>, Vec<f64>, Vec<f64>), ViaductError> {
+    // `combine` keeps every entry of either matrix (zero sums included), so the three
+    // share one pattern.
+    let a = SymCsc::combine(&[(k, 1.0), (m, 1.0)]).lower_faer()?;
+    let kl = SymCsc::combine(&[(k, 1.0), (m, 0.0)]).lower_faer()?;
+    let ml = SymCsc::combine(&[(k, 0.0), (m, 1.0)]).lower_faer()?;
+    if kl.compute_nnz() != a.compute_nnz() || ml.compute_nnz() != a.compute_nnz() {
+        return Err(ViaductError::InvalidStep(
+            "inconsistent sparsity patterns of K and M".into(),
+        ));
+    }
+    let (k_vals, m_vals) = (kl.val().to_vec(), ml.val().to_vec());
+    let pattern: SparseColMat<usize, f64> = a;
+    Ok((
+        pattern
+            .symbolic()
+            .to_owned()
+            .map_err(|_| ViaductError::InvalidStep("sparse pattern copy failed".into()))?,
+        k_vals,
+        m_vals,
+    ))
 }
 
 fn negative_pivots(sym: &SymbolicCholesky<usize>, values: &[f64]) -> usize {

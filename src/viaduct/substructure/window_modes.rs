@@ -130,22 +130,29 @@ pub fn modes_below(
         windows.iter().map(|_| Mutex::new(None)).collect();
     (0..rayon::current_num_threads().min(windows.len()))
         .into_par_iter()
-        .for_each(|_| loop {
-            let Some(&i) = by_cost.get(next.fetch_add(1, Ordering::Relaxed)) else {
-                break;
-            };
-            let (a, b, count) = windows[i];
-            let solve = || {
-                let mut st = SolveStats {
-                    factorisations: 1,
-                    ..SolveStats::default()
+        .for_each(|_| {
+            // One basis storage per worker, reused window after window.
+            let mut storage: Option<Basis> = None;
+            while let Some(&i) = by_cost.get(next.fetch_add(1, Ordering::Relaxed)) {
+                let (a, b, count) = windows[i];
+                let mut solve = || {
+                    let mut st = SolveStats {
+                        factorisations: 1,
+                        ..SolveStats::default()
+                    };
+                    let sigma = (0.5 * (a.sqrt() + b.sqrt())).powi(2);
+                    let factor = pencil.factor(sigma)?;
+                    let cap = (6 * count + 16 * BLOCK).max(400).min(n);
+                    let mut basis = match storage.take() {
+                        Some(old) => old.reused(cap),
+                        None => Basis::without_k_images(n, cap),
+                    };
+                    let found = solve_window(k, m, &factor, &mut basis, (a, b), count, &mut st);
+                    storage = Some(basis);
+                    Ok((found?, st))
                 };
-                let sigma = (0.5 * (a.sqrt() + b.sqrt())).powi(2);
-                let factor = pencil.factor(sigma)?;
-                let found = solve_window(k, m, &factor, (a, b), count, &mut st)?;
-                Ok((found, st))
-            };
-            *slots[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(solve());
+                *slots[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(solve());
+            }
         });
     let solved = slots.into_iter().map(|s| {
         s.into_inner()
@@ -183,18 +190,19 @@ fn truncate(all: Modes, keep: usize) -> Modes {
     }
 }
 
-/// The `count` eigenpairs in (a, b]: (ω, mass-normalised shape, residual), sorted.
+/// The `count` eigenpairs in (a, b]: (ω, mass-normalised shape, residual), sorted, in
+/// `basis` (empty, of at most `cap` vectors).
 fn solve_window(
     k: &SymCsc,
     m: &SymCsc,
     factor: &ShiftedFactor,
+    basis: &mut Basis,
     (a, b): (f64, f64),
     count: usize,
     stats: &mut SolveStats,
 ) -> Result<WindowModes, ViaductError> {
     let n = k.n;
-    let cap = (6 * count + 16 * BLOCK).max(400).min(n);
-    let mut basis = Basis::without_k_images(n, cap);
+    let cap = basis.limit();
     let mut w = start_block(n, BLOCK, a.to_bits() ^ b.to_bits());
     let mut next_check = (2 * count + BLOCK).min(cap);
     loop {
