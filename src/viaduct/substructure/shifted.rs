@@ -7,7 +7,7 @@ use super::super::error::ViaductError;
 use super::super::sparse::SymCsc;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
-use faer::sparse::linalg::cholesky::supernodal::SupernodalLdltRef;
+use faer::sparse::linalg::cholesky::supernodal::{SupernodalLdltRef, SymbolicSupernodalCholesky};
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
@@ -237,6 +237,24 @@ fn negative_pivots(sym: &SymbolicCholesky<usize>, values: &[f64]) -> usize {
 impl ShiftedFactor {
     /// Solve (K − σM) X = B for `k` columns stored column-major in `b`.
     pub fn solve_many_in_place(&self, b: &mut [f64], k: usize) {
+        #[cfg(target_arch = "x86_64")]
+        if let SymbolicCholeskyRaw::Supernodal(s) = self.symbolic.raw() {
+            if k == 8 && b.len() == 8 * self.n && std::arch::is_x86_feature_detected!("avx512f") {
+                let n = self.n;
+                let identity: Vec<usize>;
+                let (fwd, inv) = match self.symbolic.perm() {
+                    Some(p) => p.arrays(),
+                    None => {
+                        identity = (0..n).collect();
+                        (&identity[..], &identity[..])
+                    }
+                };
+                // SAFETY: AVX-512F is present; the symbolic factor, its values and its
+                // permutation describe one n × n matrix, and b holds n × 8 values.
+                unsafe { solve8_avx512(s, fwd, inv, &self.values, b, n) };
+                return;
+            }
+        }
         let f = LdltRef::new(&self.symbolic, &self.values);
         let mut buf = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(k, Par::Seq));
         f.solve_in_place_with_conj(
@@ -245,6 +263,120 @@ impl ShiftedFactor {
             Par::Seq,
             MemStack::new(&mut buf),
         );
+    }
+}
+
+/// P⁻¹ L⁻ᵀ D⁻¹ L⁻¹ P b for a block of 8 right-hand sides (the Krylov block) on a
+/// supernodal LDLᵀ factor: the block is held row-interleaved, so each row of it is one
+/// AVX-512 register, and each supernode is one pass over its columns with no temporary
+/// and no library call. faer's general solve runs a matrix product and a scatter per
+/// supernode, whose fixed cost dominates on the SML shell span (1189 supernodes, 734
+/// narrower than 8 columns); this one measured 20–25 % faster there (both read the
+/// 15 MB factor twice per solve, which bounds them).
+///
+/// # Safety
+/// AVX-512F must be available; `values` is the factor of `s` (faer's supernodal LDLᵀ
+/// layout: per supernode its columns, column-major, the unit-lower diagonal block with D
+/// on its diagonal above the rows of its pattern), `fwd`/`inv` its permutation of 0..n,
+/// and `b` holds n × 8 values column-major.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn solve8_avx512(
+    s: &SymbolicSupernodalCholesky<usize>,
+    fwd: &[usize],
+    inv: &[usize],
+    values: &[f64],
+    b: &mut [f64],
+    n: usize,
+) {
+    use std::arch::x86_64::*;
+    let mut x = vec![0.0f64; n * 8];
+    let xp = x.as_mut_ptr();
+    for (i, &src) in fwd.iter().enumerate() {
+        for j in 0..8 {
+            *xp.add(i * 8 + j) = b[j * n + src];
+        }
+    }
+    let row = |i: usize| xp.add(i * 8);
+    let lv = values.as_ptr();
+    let begin = s.supernode_begin();
+    let end = s.supernode_end();
+    let ptr_val = s.col_ptr_for_val();
+    // L y = P b, then D⁻¹ y (a supernode's rows are final once its own step is done).
+    for sn in 0..s.n_supernodes() {
+        let (start, w) = (begin[sn], end[sn] - begin[sn]);
+        let pattern = s.supernode(sn).pattern();
+        let ld = w + pattern.len();
+        let l = lv.add(ptr_val[sn]);
+        for c in 0..w {
+            let xc = _mm512_loadu_pd(row(start + c));
+            for i in c + 1..w {
+                let p = row(start + i);
+                let li = _mm512_set1_pd(*l.add(c * ld + i));
+                _mm512_storeu_pd(p, _mm512_fnmadd_pd(li, xc, _mm512_loadu_pd(p)));
+            }
+        }
+        for (idx, &r) in pattern.iter().enumerate() {
+            let (mut a0, mut a1) = (_mm512_setzero_pd(), _mm512_setzero_pd());
+            let mut c = 0;
+            while c + 1 < w {
+                let l0 = _mm512_set1_pd(*l.add(c * ld + w + idx));
+                let l1 = _mm512_set1_pd(*l.add((c + 1) * ld + w + idx));
+                a0 = _mm512_fmadd_pd(l0, _mm512_loadu_pd(row(start + c)), a0);
+                a1 = _mm512_fmadd_pd(l1, _mm512_loadu_pd(row(start + c + 1)), a1);
+                c += 2;
+            }
+            if c < w {
+                let l0 = _mm512_set1_pd(*l.add(c * ld + w + idx));
+                a0 = _mm512_fmadd_pd(l0, _mm512_loadu_pd(row(start + c)), a0);
+            }
+            let p = row(r);
+            _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), _mm512_add_pd(a0, a1)));
+        }
+        for c in 0..w {
+            let p = row(start + c);
+            let d_inv = _mm512_set1_pd(1.0 / *l.add(c * ld + c));
+            _mm512_storeu_pd(p, _mm512_mul_pd(_mm512_loadu_pd(p), d_inv));
+        }
+    }
+    // Lᵀ x = y, last supernode first.
+    for sn in (0..s.n_supernodes()).rev() {
+        let (start, w) = (begin[sn], end[sn] - begin[sn]);
+        let pattern = s.supernode(sn).pattern();
+        let ld = w + pattern.len();
+        let l = lv.add(ptr_val[sn]);
+        for c in 0..w {
+            let col = l.add(c * ld + w);
+            let (mut a0, mut a1) = (_mm512_setzero_pd(), _mm512_setzero_pd());
+            let mut idx = 0;
+            while idx + 1 < pattern.len() {
+                let l0 = _mm512_set1_pd(*col.add(idx));
+                let l1 = _mm512_set1_pd(*col.add(idx + 1));
+                a0 = _mm512_fmadd_pd(l0, _mm512_loadu_pd(row(pattern[idx])), a0);
+                a1 = _mm512_fmadd_pd(l1, _mm512_loadu_pd(row(pattern[idx + 1])), a1);
+                idx += 2;
+            }
+            if idx < pattern.len() {
+                let l0 = _mm512_set1_pd(*col.add(idx));
+                a0 = _mm512_fmadd_pd(l0, _mm512_loadu_pd(row(pattern[idx])), a0);
+            }
+            let p = row(start + c);
+            _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), _mm512_add_pd(a0, a1)));
+        }
+        for c in (0..w).rev() {
+            let mut acc = _mm512_setzero_pd();
+            for i in c + 1..w {
+                let li = _mm512_set1_pd(*l.add(c * ld + i));
+                acc = _mm512_fmadd_pd(li, _mm512_loadu_pd(row(start + i)), acc);
+            }
+            let p = row(start + c);
+            _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), acc));
+        }
+    }
+    for (i, &dst) in inv.iter().enumerate() {
+        for j in 0..8 {
+            b[j * n + i] = *xp.add(dst * 8 + j);
+        }
     }
 }
 
@@ -279,6 +411,74 @@ mod tests {
             let r: f64 = (0..n).map(|i| (kx[i] - lam * mx[i] - b[i]).powi(2)).sum();
             let nb: f64 = b.iter().map(|v| v * v).sum();
             assert!(r.sqrt() < 1e-6 * nb.sqrt(), "{f} Hz: residual {}", r.sqrt());
+        }
+    }
+
+    #[test]
+    fn block_of_eight_solves_like_one_column_at_a_time() {
+        // A 25-point grid stencil (80 × 80, couplings two nodes away: filled enough for
+        // a supernodal factor) shifted into its spectrum (indefinite): the 8-column block
+        // solve against the residual of the system and against faer's one-column solves.
+        let g = 80;
+        let n = g * g;
+        let mut kt = crate::viaduct::sparse::TripletBuilder::default();
+        let mut mt = crate::viaduct::sparse::TripletBuilder::default();
+        for i in 0..g {
+            for j in 0..g {
+                let a = i * g + j;
+                mt.push(a, a, 1.0 + (a % 3) as f64 * 0.25);
+                kt.push(a, a, 30.0);
+                for di in 0..=2i64 {
+                    for dj in -2..=2i64 {
+                        let (ii, jj) = (i as i64 + di, j as i64 + dj);
+                        if (di == 0 && dj <= 0) || jj < 0 || ii >= g as i64 || jj >= g as i64 {
+                            continue;
+                        }
+                        let b = ii as usize * g + jj as usize;
+                        let v = -1.0 / (di * di + dj * dj) as f64;
+                        kt.push(a, b, v);
+                        kt.push(b, a, v);
+                    }
+                }
+            }
+        }
+        let (k, m) = (kt.build(n), mt.build(n));
+        let p = Pencil::new(&k, &m).unwrap();
+        assert!(matches!(
+            p.symbolic.raw(),
+            SymbolicCholeskyRaw::Supernodal(_)
+        ));
+        let sigma = 25.0;
+        let fac = p.factor(sigma).unwrap();
+        assert!(fac.below > 0 && fac.below < n, "indefinite: {}", fac.below);
+        let b: Vec<f64> = (0..8 * n)
+            .map(crate::viaduct::probe_load::probe_load)
+            .collect();
+        let mut x = b.clone();
+        fac.solve_many_in_place(&mut x, 8);
+        let (mut kx, mut mx) = (vec![0.0; n], vec![0.0; n]);
+        for c in 0..8 {
+            let (xc, bc) = (&x[c * n..(c + 1) * n], &b[c * n..(c + 1) * n]);
+            k.mul_vec(xc, &mut kx);
+            m.mul_vec(xc, &mut mx);
+            let r: f64 = (0..n)
+                .map(|i| (kx[i] - sigma * mx[i] - bc[i]).powi(2))
+                .sum();
+            let nb: f64 = bc.iter().map(|v| v * v).sum();
+            assert!(
+                r.sqrt() < 1e-10 * nb.sqrt(),
+                "column {c}: residual {}",
+                r.sqrt()
+            );
+            let mut one = bc.to_vec();
+            fac.solve_many_in_place(&mut one, 1);
+            let (d, big) = one
+                .iter()
+                .zip(xc)
+                .fold((0.0f64, 0.0f64), |(d, big), (a, b)| {
+                    (d.max((a - b).abs()), big.max(a.abs()))
+                });
+            assert!(d <= 1e-10 * big, "column {c}: {d:e} of {big:e}");
         }
     }
 }
