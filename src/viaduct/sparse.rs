@@ -45,25 +45,43 @@ impl TripletBuilder {
         self.entries.push((r, c, v));
     }
 
-    /// Sum duplicates and store as CSC.
-    pub fn build(mut self, n: usize) -> SymCsc {
-        self.entries.sort_unstable_by_key(|&(r, c, _)| (c, r));
-        let mut col_ptr = vec![0usize; n + 1];
-        let mut rows = Vec::with_capacity(self.entries.len());
-        let mut vals: Vec<f64> = Vec::with_capacity(self.entries.len());
-        let mut last: Option<(usize, usize)> = None;
-        for &(r, c, v) in &self.entries {
-            if last == Some((r, c)) {
-                *vals.last_mut().expect("an entry exists") += v;
-            } else {
-                rows.push(r);
-                vals.push(v);
-                col_ptr[c + 1] += 1;
-                last = Some((r, c));
-            }
+    /// Sum duplicates and store as CSC. Entries are bucketed by column (a counting sort,
+    /// one pass) and each column sorted by row, both stable: duplicates are summed in the
+    /// order they were added. One comparison sort of all entries by (column, row) cost
+    /// several times more (a fine shell viaduct assembles millions, on the serial path
+    /// before any span reduction).
+    pub fn build(self, n: usize) -> SymCsc {
+        let mut start = vec![0usize; n + 1];
+        for &(_, c, _) in &self.entries {
+            start[c + 1] += 1;
         }
         for c in 0..n {
-            col_ptr[c + 1] += col_ptr[c];
+            start[c + 1] += start[c];
+        }
+        let mut next = start.clone();
+        let mut by_col = vec![(0usize, 0.0f64); self.entries.len()];
+        for &(r, c, v) in &self.entries {
+            by_col[next[c]] = (r, v);
+            next[c] += 1;
+        }
+        drop(self.entries);
+        let mut col_ptr = vec![0usize; n + 1];
+        let mut rows = Vec::with_capacity(by_col.len());
+        let mut vals: Vec<f64> = Vec::with_capacity(by_col.len());
+        for c in 0..n {
+            let column = &mut by_col[start[c]..start[c + 1]];
+            column.sort_by_key(|e| e.0);
+            let mut last = None;
+            for &(r, v) in column.iter() {
+                if last == Some(r) {
+                    *vals.last_mut().expect("an entry exists") += v;
+                } else {
+                    rows.push(r);
+                    vals.push(v);
+                    last = Some(r);
+                }
+            }
+            col_ptr[c + 1] = rows.len();
         }
         SymCsc {
             n,
@@ -168,5 +186,43 @@ impl SymCsc {
     /// Sparse Cholesky factor, reusable for any number of solves.
     pub fn cholesky(&self, what: &'static str) -> Result<Factor, ViaductError> {
         Factor::new(&self.lower_faer()?, what)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn build_sums_duplicates_into_sorted_columns() {
+        // Entries in scrambled order with duplicates and empty columns, against a dense
+        // accumulation of the same entries.
+        let n = 23;
+        let mut t = TripletBuilder::default();
+        let mut dense = vec![0.0; n * n];
+        for k in 0..400usize {
+            let (r, c) = ((k * 7919) % n, (k * 104_729 / 3) % n);
+            if c % 5 == 4 {
+                continue;
+            }
+            let v = ((k * 31) % 17) as f64 - 8.0;
+            t.push(r, c, v);
+            dense[c * n + r] += v;
+        }
+        let a = t.build(n);
+        assert_eq!(a.col_ptr.len(), n + 1);
+        for c in 0..n {
+            let rows = &a.rows[a.col_ptr[c]..a.col_ptr[c + 1]];
+            assert!(
+                rows.windows(2).all(|w| w[0] < w[1]),
+                "column {c} sorted, unique"
+            );
+            if c % 5 == 4 {
+                assert!(rows.is_empty(), "column {c} empty");
+            }
+            for r in 0..n {
+                assert_eq!(a.get(r, c), dense[c * n + r], "({r}, {c})");
+            }
+        }
     }
 }
