@@ -271,8 +271,9 @@ impl ShiftedFactor {
 /// AVX-512 register, and each supernode is one pass over its columns with no temporary
 /// and no library call. faer's general solve runs a matrix product and a scatter per
 /// supernode, whose fixed cost dominates on the SML shell span (1189 supernodes, 734
-/// narrower than 8 columns); this one measured 20–25 % faster there (both read the
-/// 15 MB factor twice per solve, which bounds them).
+/// narrower than 8 columns). The rows below a supernode are updated, and its columns
+/// reduced, in groups of up to 8 ([`below_rows`], [`below_columns`]): one chain of
+/// fused multiply-adds per row or column would wait on the FMA latency.
 ///
 /// # Safety
 /// AVX-512F must be available; `values` is the factor of `s` (faer's supernodal LDLᵀ
@@ -308,30 +309,40 @@ unsafe fn solve8_avx512(
         let pattern = s.supernode(sn).pattern();
         let ld = w + pattern.len();
         let l = lv.add(ptr_val[sn]);
-        for c in 0..w {
-            let xc = _mm512_loadu_pd(row(start + c));
-            for i in c + 1..w {
-                let p = row(start + i);
-                let li = _mm512_set1_pd(*l.add(c * ld + i));
-                _mm512_storeu_pd(p, _mm512_fnmadd_pd(li, xc, _mm512_loadu_pd(p)));
+        // The unit-lower diagonal block in row groups of 8: the columns left of the group
+        // as for rows below (left-looking), then the group's own small triangle.
+        let mut i0 = 0;
+        while i0 < w {
+            let g = (w - i0).min(8);
+            if g == 8 {
+                below_rows_at::<8>(xp, l.add(i0), ld, start, i0, start + i0);
+            } else {
+                for k in 0..g {
+                    below_rows_at::<1>(xp, l.add(i0 + k), ld, start, i0, start + i0 + k);
+                }
             }
+            for c in i0..i0 + g {
+                let xc = _mm512_loadu_pd(row(start + c));
+                for i in c + 1..i0 + g {
+                    let p = row(start + i);
+                    let li = _mm512_set1_pd(*l.add(c * ld + i));
+                    _mm512_storeu_pd(p, _mm512_fnmadd_pd(li, xc, _mm512_loadu_pd(p)));
+                }
+            }
+            i0 += g;
         }
-        for (idx, &r) in pattern.iter().enumerate() {
-            let (mut a0, mut a1) = (_mm512_setzero_pd(), _mm512_setzero_pd());
-            let mut c = 0;
-            while c + 1 < w {
-                let l0 = _mm512_set1_pd(*l.add(c * ld + w + idx));
-                let l1 = _mm512_set1_pd(*l.add((c + 1) * ld + w + idx));
-                a0 = _mm512_fmadd_pd(l0, _mm512_loadu_pd(row(start + c)), a0);
-                a1 = _mm512_fmadd_pd(l1, _mm512_loadu_pd(row(start + c + 1)), a1);
-                c += 2;
-            }
-            if c < w {
-                let l0 = _mm512_set1_pd(*l.add(c * ld + w + idx));
-                a0 = _mm512_fmadd_pd(l0, _mm512_loadu_pd(row(start + c)), a0);
-            }
-            let p = row(r);
-            _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), _mm512_add_pd(a0, a1)));
+        let mut idx = 0;
+        while idx + 8 <= pattern.len() {
+            below_rows::<8>(xp, l.add(w + idx), ld, start, w, &pattern[idx..]);
+            idx += 8;
+        }
+        while idx + 4 <= pattern.len() {
+            below_rows::<4>(xp, l.add(w + idx), ld, start, w, &pattern[idx..]);
+            idx += 4;
+        }
+        while idx < pattern.len() {
+            below_rows::<1>(xp, l.add(w + idx), ld, start, w, &pattern[idx..]);
+            idx += 1;
         }
         for c in 0..w {
             let p = row(start + c);
@@ -345,38 +356,172 @@ unsafe fn solve8_avx512(
         let pattern = s.supernode(sn).pattern();
         let ld = w + pattern.len();
         let l = lv.add(ptr_val[sn]);
-        for c in 0..w {
-            let col = l.add(c * ld + w);
-            let (mut a0, mut a1) = (_mm512_setzero_pd(), _mm512_setzero_pd());
-            let mut idx = 0;
-            while idx + 1 < pattern.len() {
-                let l0 = _mm512_set1_pd(*col.add(idx));
-                let l1 = _mm512_set1_pd(*col.add(idx + 1));
-                a0 = _mm512_fmadd_pd(l0, _mm512_loadu_pd(row(pattern[idx])), a0);
-                a1 = _mm512_fmadd_pd(l1, _mm512_loadu_pd(row(pattern[idx + 1])), a1);
-                idx += 2;
-            }
-            if idx < pattern.len() {
-                let l0 = _mm512_set1_pd(*col.add(idx));
-                a0 = _mm512_fmadd_pd(l0, _mm512_loadu_pd(row(pattern[idx])), a0);
-            }
-            let p = row(start + c);
-            _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), _mm512_add_pd(a0, a1)));
+        let mut c = 0;
+        while c + 8 <= w {
+            below_columns::<8>(xp, l.add(c * ld + w), ld, start + c, pattern);
+            c += 8;
         }
-        for c in (0..w).rev() {
-            let mut acc = _mm512_setzero_pd();
-            for i in c + 1..w {
-                let li = _mm512_set1_pd(*l.add(c * ld + i));
-                acc = _mm512_fmadd_pd(li, _mm512_loadu_pd(row(start + i)), acc);
+        while c + 4 <= w {
+            below_columns::<4>(xp, l.add(c * ld + w), ld, start + c, pattern);
+            c += 4;
+        }
+        while c < w {
+            below_columns::<1>(xp, l.add(c * ld + w), ld, start + c, pattern);
+            c += 1;
+        }
+        // The transposed diagonal block in column groups of 8, last first: the rows
+        // below the group as for the pattern rows, then the group's own small triangle.
+        let mut c1 = w;
+        while c1 > 0 {
+            let g = c1.min(8);
+            let c0 = c1 - g;
+            if g == 8 {
+                below_columns_at::<8>(xp, l.add(c0 * ld + c1), ld, start + c0, start + c1, w - c1);
+            } else {
+                for k in 0..g {
+                    let (c, lk) = (c0 + k, l.add((c0 + k) * ld + c1));
+                    below_columns_at::<1>(xp, lk, ld, start + c, start + c1, w - c1);
+                }
             }
-            let p = row(start + c);
-            _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), acc));
+            for c in (c0..c1).rev() {
+                let mut acc = _mm512_setzero_pd();
+                for i in c + 1..c1 {
+                    let li = _mm512_set1_pd(*l.add(c * ld + i));
+                    acc = _mm512_fmadd_pd(li, _mm512_loadu_pd(row(start + i)), acc);
+                }
+                let p = row(start + c);
+                _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), acc));
+            }
+            c1 = c0;
         }
     }
     for (i, &dst) in inv.iter().enumerate() {
         for j in 0..8 {
             b[j * n + i] = *xp.add(dst * 8 + j);
         }
+    }
+}
+
+/// Forward step below one supernode for `G` of its pattern rows: x[rows[k]] −=
+/// Σ_c L[k, c] x[start + c], with `l` at the first of these rows in column 0 (column
+/// stride `ld`), one accumulator per row.
+///
+/// # Safety
+/// As [`solve8_avx512`]; `rows` holds at least `G` rows, all below the supernode.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn below_rows<const G: usize>(
+    xp: *mut f64,
+    l: *const f64,
+    ld: usize,
+    start: usize,
+    w: usize,
+    rows: &[usize],
+) {
+    use std::arch::x86_64::*;
+    let mut acc = [_mm512_setzero_pd(); G];
+    for c in 0..w {
+        let xc = _mm512_loadu_pd(xp.add((start + c) * 8));
+        let lc = l.add(c * ld);
+        for (k, a) in acc.iter_mut().enumerate() {
+            *a = _mm512_fmadd_pd(_mm512_set1_pd(*lc.add(k)), xc, *a);
+        }
+    }
+    for (k, a) in acc.iter().enumerate() {
+        let p = xp.add(rows[k] * 8);
+        _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), *a));
+    }
+}
+
+/// Backward step of `G` columns of one supernode: x[col + k] −= Σ_i L[i, k] x[rows[i]]
+/// over its pattern rows, with `l` at column `k = 0`'s first pattern row (column stride
+/// `ld`), one accumulator per column.
+///
+/// # Safety
+/// As [`solve8_avx512`]; the supernode has at least `G` columns from `col`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn below_columns<const G: usize>(
+    xp: *mut f64,
+    l: *const f64,
+    ld: usize,
+    col: usize,
+    rows: &[usize],
+) {
+    use std::arch::x86_64::*;
+    let mut acc = [_mm512_setzero_pd(); G];
+    for (i, &r) in rows.iter().enumerate() {
+        let xr = _mm512_loadu_pd(xp.add(r * 8));
+        for (k, a) in acc.iter_mut().enumerate() {
+            *a = _mm512_fmadd_pd(_mm512_set1_pd(*l.add(k * ld + i)), xr, *a);
+        }
+    }
+    for (k, a) in acc.iter().enumerate() {
+        let p = xp.add((col + k) * 8);
+        _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), *a));
+    }
+}
+
+/// [`below_rows`] for `G` consecutive rows from `first` (rows of the diagonal block)
+/// against the `w` columns from `start`.
+///
+/// # Safety
+/// As [`below_rows`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn below_rows_at<const G: usize>(
+    xp: *mut f64,
+    l: *const f64,
+    ld: usize,
+    start: usize,
+    w: usize,
+    first: usize,
+) {
+    use std::arch::x86_64::*;
+    let mut acc = [_mm512_setzero_pd(); G];
+    for c in 0..w {
+        let xc = _mm512_loadu_pd(xp.add((start + c) * 8));
+        let lc = l.add(c * ld);
+        for (k, a) in acc.iter_mut().enumerate() {
+            *a = _mm512_fmadd_pd(_mm512_set1_pd(*lc.add(k)), xc, *a);
+        }
+    }
+    for (k, a) in acc.iter().enumerate() {
+        let p = xp.add((first + k) * 8);
+        _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), *a));
+    }
+}
+
+/// [`below_columns`] against `len` consecutive rows from `first` (rows of the diagonal
+/// block below the group).
+///
+/// # Safety
+/// As [`below_columns`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn below_columns_at<const G: usize>(
+    xp: *mut f64,
+    l: *const f64,
+    ld: usize,
+    col: usize,
+    first: usize,
+    len: usize,
+) {
+    use std::arch::x86_64::*;
+    let mut acc = [_mm512_setzero_pd(); G];
+    for i in 0..len {
+        let xr = _mm512_loadu_pd(xp.add((first + i) * 8));
+        for (k, a) in acc.iter_mut().enumerate() {
+            *a = _mm512_fmadd_pd(_mm512_set1_pd(*l.add(k * ld + i)), xr, *a);
+        }
+    }
+    for (k, a) in acc.iter().enumerate() {
+        let p = xp.add((col + k) * 8);
+        _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), *a));
     }
 }
 
