@@ -119,8 +119,11 @@ impl Basis {
             if self.dim >= self.limit {
                 break;
             }
-            let mut v = w.column(j).into_owned();
-            let mut mvj = mw.column(j).into_owned();
+            // Slice copies: nalgebra's generic column iterators copy one strided entry
+            // at a time (several % of a shell span's set-up, over all blocks).
+            let col = j * n..(j + 1) * n;
+            let mut v = DVector::from_column_slice(&w.as_slice()[col.clone()]);
+            let mut mvj = DVector::from_column_slice(&mw.as_slice()[col]);
             for _ in 0..2 {
                 for i in start..self.dim {
                     let c = self.mq.column(i).dot(&v);
@@ -139,12 +142,21 @@ impl Basis {
                 continue;
             }
             let d = self.dim;
-            self.q.set_column(d, &(&v / norm));
-            self.mq.set_column(d, &(&mvj / norm));
+            let at = d * n..(d + 1) * n;
+            for (q, x) in self.q.as_mut_slice()[at.clone()].iter_mut().zip(v.iter()) {
+                *q = x / norm;
+            }
+            for (q, x) in self.mq.as_mut_slice()[at].iter_mut().zip(mvj.iter()) {
+                *q = x / norm;
+            }
             self.dim += 1;
         }
         if self.dim > start {
-            let qn = self.q.columns(start, self.dim - start).into_owned();
+            let qn = DMatrix::from_column_slice(
+                n,
+                self.dim - start,
+                &self.q.as_slice()[start * n..self.dim * n],
+            );
             let mut kn = DMatrix::zeros(n, qn.ncols());
             mul_block(k, &qn, &mut kn);
             let block = gemm_tn(&self.q.as_slice()[..n * self.dim], kn.as_slice(), n);
@@ -191,8 +203,15 @@ fn untouched_zeros(r: usize, c: usize) -> DMatrix<f64> {
 /// transposed to row-major so one of its rows is contiguous.
 pub(crate) fn mul_block(a: &SymCsc, x: &DMatrix<f64>, y: &mut DMatrix<f64>) {
     let (n, b) = (x.nrows(), x.ncols());
-    let xt = x.transpose();
-    let xt = xt.as_slice();
+    // Transposed row by row (the b columns read as b sequential streams).
+    let xs = x.as_slice();
+    let mut xt = vec![0.0; n * b];
+    for (r, xr) in xt.chunks_exact_mut(b.max(1)).enumerate() {
+        for (j, v) in xr.iter_mut().enumerate() {
+            *v = xs[j * n + r];
+        }
+    }
+    let xt = &xt[..];
     let mut yt = vec![0.0; n * b];
     match b {
         8 => gather_rows::<8>(a, xt, &mut yt),
@@ -208,9 +227,10 @@ pub(crate) fn mul_block(a: &SymCsc, x: &DMatrix<f64>, y: &mut DMatrix<f64>) {
             }
         }
     }
-    for j in 0..b {
-        for r in 0..n {
-            y[(r, j)] = yt[r * b + j];
+    let ys = y.as_mut_slice();
+    for (r, yr) in yt.chunks_exact(b.max(1)).enumerate() {
+        for (j, v) in yr.iter().enumerate() {
+            ys[j * n + r] = *v;
         }
     }
 }

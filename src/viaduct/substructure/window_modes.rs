@@ -210,7 +210,7 @@ fn solve_window(
         stats.krylov_vectors = stats.krylov_vectors.max(basis.dim);
         // Next block: (K − σM)⁻¹ M × last block.
         let (s, c) = basis.last;
-        let mut next = basis.mq.columns(s, c).into_owned();
+        let mut next = DMatrix::from_column_slice(n, c, &basis.mq.as_slice()[s * n..(s + c) * n]);
         factor.solve_many_in_place(next.as_mut_slice(), c);
         let full = basis.dim >= cap || basis.stalled;
         if basis.dim >= next_check || full {
@@ -286,7 +286,7 @@ impl Basis {
                     failed += 1;
                 } else {
                     // Q is M-orthonormal and y has unit length: x is mass-normalised.
-                    let shape = x.column(c).iter().copied().collect();
+                    let shape = x.as_slice()[c * n..(c + 1) * n].to_vec();
                     found[col] = Some((lam(col).max(0.0).sqrt(), shape, r));
                 }
             }
