@@ -114,6 +114,21 @@ pub fn modes_below(
         }
     }
     windows.sort_by(|x, y| x.0.total_cmp(&y.0));
+    // Neighbours that hold at most WINDOW together are solved as one (the sparse low
+    // end of a shell span: 11, 5 and 4 modes below 190 Hz): a window's fixed cost, its
+    // own factorisation and the vectors it spends near its edges, is paid once. The
+    // counts stay exact: the merged window's count is the sum of its parts'.
+    let mut merged: Vec<(f64, f64, usize)> = Vec::with_capacity(windows.len());
+    for w in windows {
+        match merged.last_mut() {
+            Some(last) if last.2 + w.2 <= WINDOW => {
+                last.1 = w.1;
+                last.2 += w.2;
+            }
+            _ => merged.push(w),
+        }
+    }
+    let windows = merged;
     let mut omega = Vec::with_capacity(total);
     let mut shapes = Vec::with_capacity(total * n);
     let mut residuals = Vec::with_capacity(total);
