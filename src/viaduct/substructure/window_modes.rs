@@ -219,7 +219,11 @@ fn solve_window(
     let n = k.n;
     let cap = basis.limit();
     let mut w = start_block(n, BLOCK, a.to_bits() ^ b.to_bits());
-    let mut next_check = (2 * count + BLOCK).min(cap);
+    // The first check at 3 × count: on the SML shell span the windows converged at 2.7
+    // to 4.5 × their count, and each check that fails costs about half a block (the
+    // projected eigenproblem and one chunk of residuals); starting at 2 × count spent 86
+    // failed checks there, at 3 × count 36 (for 32 more vectors in all).
+    let mut next_check = (3 * count + BLOCK).min(cap);
     loop {
         basis.append(k, m, &mut w);
         stats.krylov_vectors = stats.krylov_vectors.max(basis.dim);
