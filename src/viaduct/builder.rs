@@ -399,9 +399,14 @@ impl Build<'_> {
     fn finish(self) -> Result<Viaduct, ViaductError> {
         let n = self.map.n_free();
         let kind = self.spec.mass;
+        // Room for every entry up front (a shell element adds up to 24², a beam 12², a
+        // spring 6² entries before the DOF map's expansion): the builders otherwise grow
+        // by doubling, each copy a pass over millions of entries on the serial path.
+        // Capacity beyond what is written costs no memory touched.
+        let room = 576 * self.shells.len() + 144 * self.elements.len() + 36 * self.springs.len();
         let (mut kb, mut mb, mut cb) = (
-            TripletBuilder::default(),
-            TripletBuilder::default(),
+            TripletBuilder::with_capacity(room),
+            TripletBuilder::with_capacity(room),
             TripletBuilder::default(),
         );
         let mut weight = vec![0.0; n];

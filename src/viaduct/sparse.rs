@@ -40,6 +40,13 @@ impl TripletBuilder {
         }
     }
 
+    /// An empty builder with room for `entries` entries.
+    pub fn with_capacity(entries: usize) -> Self {
+        Self {
+            entries: Vec::with_capacity(entries),
+        }
+    }
+
     /// Add one entry (row, col, value) in reduced DOFs.
     pub fn push(&mut self, r: usize, c: usize, v: f64) {
         self.entries.push((r, c, v));
