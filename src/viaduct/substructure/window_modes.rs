@@ -114,6 +114,21 @@ pub fn modes_below(
         }
     }
     windows.sort_by(|x, y| x.0.total_cmp(&y.0));
+    // Neighbours that hold at most WINDOW together are solved as one (the sparse low
+    // end of a shell span: 11, 5 and 4 modes below 190 Hz): a window's fixed cost, its
+    // own factorisation and the vectors it spends near its edges, is paid once. The
+    // counts stay exact: the merged window's count is the sum of its parts'.
+    let mut merged: Vec<(f64, f64, usize)> = Vec::with_capacity(windows.len());
+    for w in windows {
+        match merged.last_mut() {
+            Some(last) if last.2 + w.2 <= WINDOW => {
+                last.1 = w.1;
+                last.2 += w.2;
+            }
+            _ => merged.push(w),
+        }
+    }
+    let windows = merged;
     let mut omega = Vec::with_capacity(total);
     let mut shapes = Vec::with_capacity(total * n);
     let mut residuals = Vec::with_capacity(total);
@@ -130,22 +145,29 @@ pub fn modes_below(
         windows.iter().map(|_| Mutex::new(None)).collect();
     (0..rayon::current_num_threads().min(windows.len()))
         .into_par_iter()
-        .for_each(|_| loop {
-            let Some(&i) = by_cost.get(next.fetch_add(1, Ordering::Relaxed)) else {
-                break;
-            };
-            let (a, b, count) = windows[i];
-            let solve = || {
-                let mut st = SolveStats {
-                    factorisations: 1,
-                    ..SolveStats::default()
+        .for_each(|_| {
+            // One basis storage per worker, reused window after window.
+            let mut storage: Option<Basis> = None;
+            while let Some(&i) = by_cost.get(next.fetch_add(1, Ordering::Relaxed)) {
+                let (a, b, count) = windows[i];
+                let mut solve = || {
+                    let mut st = SolveStats {
+                        factorisations: 1,
+                        ..SolveStats::default()
+                    };
+                    let sigma = (0.5 * (a.sqrt() + b.sqrt())).powi(2);
+                    let factor = pencil.factor(sigma)?;
+                    let cap = (6 * count + 16 * BLOCK).max(400).min(n);
+                    let mut basis = match storage.take() {
+                        Some(old) => old.reused(cap),
+                        None => Basis::without_k_images(n, cap),
+                    };
+                    let found = solve_window(k, m, &factor, &mut basis, (a, b), count, &mut st);
+                    storage = Some(basis);
+                    Ok((found?, st))
                 };
-                let sigma = (0.5 * (a.sqrt() + b.sqrt())).powi(2);
-                let factor = pencil.factor(sigma)?;
-                let found = solve_window(k, m, &factor, (a, b), count, &mut st)?;
-                Ok((found, st))
-            };
-            *slots[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(solve());
+                *slots[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(solve());
+            }
         });
     let solved = slots.into_iter().map(|s| {
         s.into_inner()
@@ -183,26 +205,31 @@ fn truncate(all: Modes, keep: usize) -> Modes {
     }
 }
 
-/// The `count` eigenpairs in (a, b]: (ω, mass-normalised shape, residual), sorted.
+/// The `count` eigenpairs in (a, b]: (ω, mass-normalised shape, residual), sorted, in
+/// `basis` (empty, of at most `cap` vectors).
 fn solve_window(
     k: &SymCsc,
     m: &SymCsc,
     factor: &ShiftedFactor,
+    basis: &mut Basis,
     (a, b): (f64, f64),
     count: usize,
     stats: &mut SolveStats,
 ) -> Result<WindowModes, ViaductError> {
     let n = k.n;
-    let cap = (6 * count + 16 * BLOCK).max(400).min(n);
-    let mut basis = Basis::without_k_images(n, cap);
+    let cap = basis.limit();
     let mut w = start_block(n, BLOCK, a.to_bits() ^ b.to_bits());
-    let mut next_check = (2 * count + BLOCK).min(cap);
+    // The first check at 3 × count: on the SML shell span the windows converged at 2.7
+    // to 4.5 × their count, and each check that fails costs about half a block (the
+    // projected eigenproblem and one chunk of residuals); starting at 2 × count spent 86
+    // failed checks there, at 3 × count 36 (for 32 more vectors in all).
+    let mut next_check = (3 * count + BLOCK).min(cap);
     loop {
         basis.append(k, m, &mut w);
         stats.krylov_vectors = stats.krylov_vectors.max(basis.dim);
         // Next block: (K − σM)⁻¹ M × last block.
         let (s, c) = basis.last;
-        let mut next = basis.mq.columns(s, c).into_owned();
+        let mut next = DMatrix::from_column_slice(n, c, &basis.mq.as_slice()[s * n..(s + c) * n]);
         factor.solve_many_in_place(next.as_mut_slice(), c);
         let full = basis.dim >= cap || basis.stalled;
         if basis.dim >= next_check || full {
@@ -278,7 +305,7 @@ impl Basis {
                     failed += 1;
                 } else {
                     // Q is M-orthonormal and y has unit length: x is mass-normalised.
-                    let shape = x.column(c).iter().copied().collect();
+                    let shape = x.as_slice()[c * n..(c + 1) * n].to_vec();
                     found[col] = Some((lam(col).max(0.0).sqrt(), shape, r));
                 }
             }
