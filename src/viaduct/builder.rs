@@ -9,7 +9,7 @@ use super::error::ViaductError;
 use super::frame_element::{local_dof_rows, FrameElement, Member};
 use super::rail_map::{Carrier, RailLine, ROW_DOFS};
 use super::section::{BeamSection, GRAVITY};
-use super::shell::assembly::add_shells;
+use super::shell::assembly::{add_shell_mass, add_shell_stiffness};
 use super::shell::girder::ShellEnd;
 use super::shell::{DeckGrid, ShellElement};
 use super::sparse::{SymCsc, TripletBuilder};
@@ -404,37 +404,52 @@ impl Build<'_> {
         // by doubling, each copy a pass over millions of entries on the serial path.
         // Capacity beyond what is written costs no memory touched.
         let room = 576 * self.shells.len() + 144 * self.elements.len() + 36 * self.springs.len();
-        let (mut kb, mut mb, mut cb) = (
-            TripletBuilder::with_capacity(room),
-            TripletBuilder::with_capacity(room),
-            TripletBuilder::default(),
-        );
-        let mut weight = vec![0.0; n];
         let g = Vector3::new(0.0, 0.0, -GRAVITY);
-        for e in &self.elements {
-            let dofs = e.dofs();
-            let ke = e.stiffness();
-            let me = e.mass(kind);
-            kb.add_element(&self.map, &dofs, |a, b| ke[(a, b)]);
-            mb.add_element(&self.map, &dofs, |a, b| me[(a, b)]);
-            for (k, f) in e.weight(kind, g).iter().enumerate() {
-                for &(i, w) in self.map.expansion(dofs[k].0, dofs[k].1) {
-                    weight[i] += w * f;
+        let (map, elements, shells, springs) =
+            (&self.map, &self.elements, &self.shells, &self.springs);
+        // K, M (with the weight) and the spring damping are assembled and sorted as
+        // three independent tasks: this is the serial path before any span reduction
+        // starts. Each builder takes its entries in the same order as in one pass.
+        let stiffness = || {
+            let mut kb = TripletBuilder::with_capacity(room);
+            for e in elements {
+                let ke = e.stiffness();
+                kb.add_element(map, &e.dofs(), |a, b| ke[(a, b)]);
+            }
+            add_shell_stiffness(map, shells, &mut kb);
+            for s in springs {
+                let row = s.elongation_row(map);
+                let dofs: Vec<(usize, usize)> = row.iter().map(|r| r.0).collect();
+                kb.add_element(map, &dofs, |a, b| s.k * row[a].1 * row[b].1);
+            }
+            kb.build(n)
+        };
+        let mass = || {
+            let mut mb = TripletBuilder::with_capacity(room);
+            let mut weight = vec![0.0; n];
+            for e in elements {
+                let dofs = e.dofs();
+                let me = e.mass(kind);
+                mb.add_element(map, &dofs, |a, b| me[(a, b)]);
+                for (k, f) in e.weight(kind, g).iter().enumerate() {
+                    for &(i, w) in map.expansion(dofs[k].0, dofs[k].1) {
+                        weight[i] += w * f;
+                    }
                 }
             }
-        }
-        add_shells(&self.map, &self.shells, &mut kb, &mut mb, &mut weight, g);
-        for s in &self.springs {
-            let row = s.elongation_row(&self.map);
-            let dofs: Vec<(usize, usize)> = row.iter().map(|r| r.0).collect();
-            kb.add_element(&self.map, &dofs, |a, b| s.k * row[a].1 * row[b].1);
-            cb.add_element(&self.map, &dofs, |a, b| s.c * row[a].1 * row[b].1);
-        }
-        // Three independent sorts, on the serial path before any span reduction starts.
-        let (k, (m, c_springs)) = rayon::join(
-            || kb.build(n),
-            || rayon::join(|| mb.build(n), || cb.build(n)),
-        );
+            add_shell_mass(map, shells, &mut mb, &mut weight, g);
+            (mb.build(n), weight)
+        };
+        let damping = || {
+            let mut cb = TripletBuilder::default();
+            for s in springs {
+                let row = s.elongation_row(map);
+                let dofs: Vec<(usize, usize)> = row.iter().map(|r| r.0).collect();
+                cb.add_element(map, &dofs, |a, b| s.c * row[a].1 * row[b].1);
+            }
+            cb.build(n)
+        };
+        let (k, ((m, weight), c_springs)) = rayon::join(stiffness, || rayon::join(mass, damping));
         let (alpha, beta) = self.spec.damping.coefficients()?;
         let c = SymCsc::combine(&[(&m, alpha), (&k, beta), (&c_springs, 1.0)]);
         let rails = [Side::Left, Side::Right].map(|side| {

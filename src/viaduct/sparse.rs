@@ -5,6 +5,7 @@ use super::dofs::DofMap;
 use super::error::ViaductError;
 use super::factor::Factor;
 use faer::sparse::{SparseColMat, Triplet};
+use rayon::prelude::*;
 
 /// Collects (row, col, value) contributions in reduced DOFs.
 #[derive(Debug, Clone, Default)]
@@ -72,23 +73,50 @@ impl TripletBuilder {
             next[c] += 1;
         }
         drop(self.entries);
-        let mut col_ptr = vec![0usize; n + 1];
-        let mut rows = Vec::with_capacity(by_col.len());
-        let mut vals: Vec<f64> = Vec::with_capacity(by_col.len());
-        for c in 0..n {
-            let column = &mut by_col[start[c]..start[c + 1]];
-            column.sort_by_key(|e| e.0);
-            let mut last = None;
-            for &(r, v) in column.iter() {
-                if last == Some(r) {
-                    *vals.last_mut().expect("an entry exists") += v;
-                } else {
-                    rows.push(r);
-                    vals.push(v);
-                    last = Some(r);
+        // Columns sorted and summed in parallel chunks (each column on its own, so the
+        // result does not depend on the split), then concatenated.
+        let chunk = n.div_ceil(8).max(1024);
+        let mut pieces = Vec::with_capacity(n.div_ceil(chunk));
+        let mut rest = &mut by_col[..];
+        for c0 in (0..n).step_by(chunk) {
+            let c1 = (c0 + chunk).min(n);
+            let (piece, tail) = rest.split_at_mut(start[c1] - start[c0]);
+            pieces.push((c0, c1, piece));
+            rest = tail;
+        }
+        let parts: Vec<(Vec<usize>, Vec<usize>, Vec<f64>)> = pieces
+            .into_par_iter()
+            .map(|(c0, c1, piece)| {
+                let len = piece.len();
+                let mut ends = Vec::with_capacity(c1 - c0);
+                let (mut rows, mut vals) = (Vec::with_capacity(len), Vec::with_capacity(len));
+                for c in c0..c1 {
+                    let column = &mut piece[start[c] - start[c0]..start[c + 1] - start[c0]];
+                    column.sort_by_key(|e| e.0);
+                    let mut last = None;
+                    for &(r, v) in column.iter() {
+                        if last == Some(r) {
+                            *vals.last_mut().expect("an entry exists") += v;
+                        } else {
+                            rows.push(r);
+                            vals.push(v);
+                            last = Some(r);
+                        }
+                    }
+                    ends.push(rows.len());
                 }
-            }
-            col_ptr[c + 1] = rows.len();
+                (ends, rows, vals)
+            })
+            .collect();
+        let total: usize = parts.iter().map(|p| p.1.len()).sum();
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        col_ptr.push(0);
+        let (mut rows, mut vals) = (Vec::with_capacity(total), Vec::with_capacity(total));
+        for (ends, r, v) in parts {
+            let base = rows.len();
+            col_ptr.extend(ends.iter().map(|e| base + e));
+            rows.extend_from_slice(&r);
+            vals.extend_from_slice(&v);
         }
         SymCsc {
             n,
@@ -202,12 +230,18 @@ mod tests {
 
     #[test]
     fn build_sums_duplicates_into_sorted_columns() {
-        // Entries in scrambled order with duplicates and empty columns, against a dense
-        // accumulation of the same entries.
-        let n = 23;
+        // Small, and large enough for several column chunks.
+        for n in [23, 3001] {
+            build_matches_dense(n);
+        }
+    }
+
+    /// Entries in scrambled order with duplicates and empty columns, against a dense
+    /// accumulation of the same entries.
+    fn build_matches_dense(n: usize) {
         let mut t = TripletBuilder::default();
         let mut dense = vec![0.0; n * n];
-        for k in 0..400usize {
+        for k in 0..20 * n {
             let (r, c) = ((k * 7919) % n, (k * 104_729 / 3) % n);
             if c % 5 == 4 {
                 continue;
