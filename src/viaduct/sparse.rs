@@ -170,18 +170,67 @@ impl SymCsc {
         }
     }
 
-    /// Σ wᵢ Aᵢ over matrices of the same size.
+    /// Σ wᵢ Aᵢ over matrices of the same size (every stored entry of each kept, zero sums
+    /// included). Columns with strictly increasing rows (as [`TripletBuilder::build`]
+    /// makes them) are merged directly, each entry summed in the order of `parts` (the
+    /// order in which the triplet path, whose sort is stable, would add them); others go
+    /// through the triplet path.
     pub fn combine(parts: &[(&SymCsc, f64)]) -> SymCsc {
         let n = parts.first().map_or(0, |p| p.0.n);
-        let mut b = TripletBuilder::default();
-        for (m, w) in parts {
-            for c in 0..m.n {
-                for k in m.col_ptr[c]..m.col_ptr[c + 1] {
-                    b.entries.push((m.rows[k], c, w * m.vals[k]));
+        let sorted = |m: &SymCsc| {
+            m.n == n
+                && (0..n).all(|c| {
+                    let rows = &m.rows[m.col_ptr[c]..m.col_ptr[c + 1]];
+                    rows.windows(2).all(|w| w[0] < w[1])
+                })
+        };
+        if !parts.iter().all(|(m, _)| sorted(m)) {
+            let mut b = TripletBuilder::default();
+            for (m, w) in parts {
+                for c in 0..m.n {
+                    for k in m.col_ptr[c]..m.col_ptr[c + 1] {
+                        b.entries.push((m.rows[k], c, w * m.vals[k]));
+                    }
                 }
             }
+            return b.build(n);
         }
-        b.build(n)
+        let cap: usize = parts.iter().map(|(m, _)| m.rows.len()).sum();
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        col_ptr.push(0);
+        let (mut rows, mut vals) = (Vec::with_capacity(cap), Vec::with_capacity(cap));
+        let mut at: Vec<usize> = vec![0; parts.len()];
+        for c in 0..n {
+            for (p, (m, _)) in at.iter_mut().zip(parts) {
+                *p = m.col_ptr[c];
+            }
+            let row = |i: usize, at: &[usize]| {
+                let m = parts[i].0;
+                (at[i] < m.col_ptr[c + 1]).then(|| m.rows[at[i]])
+            };
+            loop {
+                let Some(r) = (0..parts.len()).filter_map(|i| row(i, &at)).min() else {
+                    break;
+                };
+                let mut sum: Option<f64> = None;
+                for (i, (m, w)) in parts.iter().enumerate() {
+                    if row(i, &at) == Some(r) {
+                        let v = w * m.vals[at[i]];
+                        sum = Some(sum.map_or(v, |s| s + v));
+                        at[i] += 1;
+                    }
+                }
+                rows.push(r);
+                vals.push(sum.expect("a part holds row r"));
+            }
+            col_ptr.push(rows.len());
+        }
+        SymCsc {
+            n,
+            col_ptr,
+            rows,
+            vals,
+        }
     }
 
     /// Largest |A − Aᵀ| entry relative to the largest |A| entry.
@@ -263,6 +312,53 @@ mod tests {
             }
             for r in 0..n {
                 assert_eq!(a.get(r, c), dense[c * n + r], "({r}, {c})");
+            }
+        }
+    }
+
+    #[test]
+    fn combine_sums_on_the_union_pattern() {
+        // A and B overlap in part; 2A − 3B against the dense sum, every stored entry of
+        // either kept (one that cancels to zero included), and the same from columns
+        // stored out of order (the triplet path).
+        let n = 9;
+        let (mut ta, mut tb) = (TripletBuilder::default(), TripletBuilder::default());
+        let mut dense = vec![0.0; n * n];
+        let mut stored = vec![false; n * n];
+        let mut add = |t: &mut TripletBuilder, w: f64, r: usize, c: usize, v: f64| {
+            t.push(r, c, v);
+            dense[c * n + r] += w * v;
+            stored[c * n + r] = true;
+        };
+        for c in 0..n {
+            for r in (c % 3..n).step_by(2) {
+                add(&mut ta, 2.0, r, c, (r * 3 + c + 1) as f64);
+            }
+            for r in (0..n).step_by(3) {
+                add(&mut tb, -3.0, r, c, (r + 2 * c + 1) as f64 / 3.0);
+            }
+        }
+        // B(3, 3) = 10 / 3: 2 · 5 − 3 · 10 / 3 = 0, still stored.
+        add(&mut ta, 2.0, 3, 3, 5.0);
+        let (a, b) = (ta.build(n), tb.build(n));
+        let sum = SymCsc::combine(&[(&a, 2.0), (&b, -3.0)]);
+        let mut reversed = b.clone();
+        for c in 0..n {
+            let range = reversed.col_ptr[c]..reversed.col_ptr[c + 1];
+            reversed.rows[range.clone()].reverse();
+            reversed.vals[range].reverse();
+        }
+        let slow = SymCsc::combine(&[(&a, 2.0), (&reversed, -3.0)]);
+        assert_eq!(sum, slow);
+        assert_eq!(sum.get(3, 3), 0.0);
+        for c in 0..n {
+            let rows = &sum.rows[sum.col_ptr[c]..sum.col_ptr[c + 1]];
+            for r in 0..n {
+                assert_eq!(rows.contains(&r), stored[c * n + r], "({r}, {c}) stored");
+                assert!(
+                    (sum.get(r, c) - dense[c * n + r]).abs() < 1e-12,
+                    "({r}, {c})"
+                );
             }
         }
     }
