@@ -62,7 +62,7 @@ impl Basis {
 
     /// An empty basis of at most `cap` vectors in this one's storage (grown if needed): a
     /// worker solving window after window keeps its pages, where fresh storage pays a
-    /// page fault per 4 kB written (2 × 75 MB for the largest shell-span window). Entries
+    /// page fault per 4 kB written (up to 2 × 23 MB per window of the SML shell span). Entries
     /// beyond the new basis are stale but never read: every product reads the first
     /// `dim` columns, and `append` writes each entry of Qᵀ K Q it extends.
     pub fn reused(mut self, cap: usize) -> Self {
