@@ -42,7 +42,7 @@ pub struct ShiftedFactor {
 thread_local! {
     /// Factor storage given back by dropped factors, and the numeric factorisation's
     /// scratch, kept per thread: a fine shell span's factor is 15 MB, and fresh memory
-    /// costs a page fault per 4 kB on first touch (36 factorisations per SML shell span).
+    /// costs a page fault per 4 kB on first touch (34 factorisations per SML shell span).
     static SPARE_VALUES: RefCell<Vec<Vec<f64>>> = const { RefCell::new(Vec::new()) };
     static SCRATCH: RefCell<Option<(StackReq, MemBuffer)>> = const { RefCell::new(None) };
 }
@@ -315,10 +315,10 @@ unsafe fn solve8_avx512(
         while i0 < w {
             let g = (w - i0).min(8);
             if g == 8 {
-                below_rows_at::<8>(xp, l.add(i0), ld, start, i0, start + i0);
+                below_rows::<8>(xp, l.add(i0), ld, start, i0, |k| start + i0 + k);
             } else {
                 for k in 0..g {
-                    below_rows_at::<1>(xp, l.add(i0 + k), ld, start, i0, start + i0 + k);
+                    below_rows::<1>(xp, l.add(i0 + k), ld, start, i0, |_| start + i0 + k);
                 }
             }
             for c in i0..i0 + g {
@@ -333,15 +333,15 @@ unsafe fn solve8_avx512(
         }
         let mut idx = 0;
         while idx + 8 <= pattern.len() {
-            below_rows::<8>(xp, l.add(w + idx), ld, start, w, &pattern[idx..]);
+            below_rows::<8>(xp, l.add(w + idx), ld, start, w, |k| pattern[idx + k]);
             idx += 8;
         }
         while idx + 4 <= pattern.len() {
-            below_rows::<4>(xp, l.add(w + idx), ld, start, w, &pattern[idx..]);
+            below_rows::<4>(xp, l.add(w + idx), ld, start, w, |k| pattern[idx + k]);
             idx += 4;
         }
         while idx < pattern.len() {
-            below_rows::<1>(xp, l.add(w + idx), ld, start, w, &pattern[idx..]);
+            below_rows::<1>(xp, l.add(w + idx), ld, start, w, |k| pattern[idx + k]);
             idx += 1;
         }
         for c in 0..w {
@@ -358,15 +358,21 @@ unsafe fn solve8_avx512(
         let l = lv.add(ptr_val[sn]);
         let mut c = 0;
         while c + 8 <= w {
-            below_columns::<8>(xp, l.add(c * ld + w), ld, start + c, pattern);
+            below_columns::<8>(xp, l.add(c * ld + w), ld, start + c, pattern.len(), |i| {
+                pattern[i]
+            });
             c += 8;
         }
         while c + 4 <= w {
-            below_columns::<4>(xp, l.add(c * ld + w), ld, start + c, pattern);
+            below_columns::<4>(xp, l.add(c * ld + w), ld, start + c, pattern.len(), |i| {
+                pattern[i]
+            });
             c += 4;
         }
         while c < w {
-            below_columns::<1>(xp, l.add(c * ld + w), ld, start + c, pattern);
+            below_columns::<1>(xp, l.add(c * ld + w), ld, start + c, pattern.len(), |i| {
+                pattern[i]
+            });
             c += 1;
         }
         // The transposed diagonal block in column groups of 8, last first: the rows
@@ -376,11 +382,12 @@ unsafe fn solve8_avx512(
             let g = c1.min(8);
             let c0 = c1 - g;
             if g == 8 {
-                below_columns_at::<8>(xp, l.add(c0 * ld + c1), ld, start + c0, start + c1, w - c1);
+                let lg = l.add(c0 * ld + c1);
+                below_columns::<8>(xp, lg, ld, start + c0, w - c1, |i| start + c1 + i);
             } else {
                 for k in 0..g {
                     let (c, lk) = (c0 + k, l.add((c0 + k) * ld + c1));
-                    below_columns_at::<1>(xp, lk, ld, start + c, start + c1, w - c1);
+                    below_columns::<1>(xp, lk, ld, start + c, w - c1, |i| start + c1 + i);
                 }
             }
             for c in (c0..c1).rev() {
@@ -402,12 +409,13 @@ unsafe fn solve8_avx512(
     }
 }
 
-/// Forward step below one supernode for `G` of its pattern rows: x[rows[k]] −=
-/// Σ_c L[k, c] x[start + c], with `l` at the first of these rows in column 0 (column
-/// stride `ld`), one accumulator per row.
+/// Forward step below one supernode for `G` rows: x[row(k)] −= Σ_c L[k, c] x[start + c],
+/// with `l` at the first of these rows in column 0 (column stride `ld`), one accumulator
+/// per row. The rows are pattern rows below the supernode, or rows of its own diagonal
+/// block (left of which the `w` columns lie).
 ///
 /// # Safety
-/// As [`solve8_avx512`]; `rows` holds at least `G` rows, all below the supernode.
+/// As [`solve8_avx512`]; `row(k)` for k < `G` are rows not among the `w` columns.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline]
@@ -417,7 +425,7 @@ unsafe fn below_rows<const G: usize>(
     ld: usize,
     start: usize,
     w: usize,
-    rows: &[usize],
+    row: impl Fn(usize) -> usize,
 ) {
     use std::arch::x86_64::*;
     let mut acc = [_mm512_setzero_pd(); G];
@@ -429,17 +437,19 @@ unsafe fn below_rows<const G: usize>(
         }
     }
     for (k, a) in acc.iter().enumerate() {
-        let p = xp.add(rows[k] * 8);
+        let p = xp.add(row(k) * 8);
         _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), *a));
     }
 }
 
-/// Backward step of `G` columns of one supernode: x[col + k] −= Σ_i L[i, k] x[rows[i]]
-/// over its pattern rows, with `l` at column `k = 0`'s first pattern row (column stride
-/// `ld`), one accumulator per column.
+/// Backward step of `G` columns of one supernode: x[col + k] −= Σ_i L[i, k] x[row(i)]
+/// over `len` rows (its pattern rows, or rows of its diagonal block below the group),
+/// with `l` at column `k = 0`'s first such row (column stride `ld`), one accumulator per
+/// column.
 ///
 /// # Safety
-/// As [`solve8_avx512`]; the supernode has at least `G` columns from `col`.
+/// As [`solve8_avx512`]; the supernode has at least `G` columns from `col`, and `row(i)`
+/// for i < `len` are rows below them.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline]
@@ -448,73 +458,13 @@ unsafe fn below_columns<const G: usize>(
     l: *const f64,
     ld: usize,
     col: usize,
-    rows: &[usize],
-) {
-    use std::arch::x86_64::*;
-    let mut acc = [_mm512_setzero_pd(); G];
-    for (i, &r) in rows.iter().enumerate() {
-        let xr = _mm512_loadu_pd(xp.add(r * 8));
-        for (k, a) in acc.iter_mut().enumerate() {
-            *a = _mm512_fmadd_pd(_mm512_set1_pd(*l.add(k * ld + i)), xr, *a);
-        }
-    }
-    for (k, a) in acc.iter().enumerate() {
-        let p = xp.add((col + k) * 8);
-        _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), *a));
-    }
-}
-
-/// [`below_rows`] for `G` consecutive rows from `first` (rows of the diagonal block)
-/// against the `w` columns from `start`.
-///
-/// # Safety
-/// As [`below_rows`].
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-#[inline]
-unsafe fn below_rows_at<const G: usize>(
-    xp: *mut f64,
-    l: *const f64,
-    ld: usize,
-    start: usize,
-    w: usize,
-    first: usize,
-) {
-    use std::arch::x86_64::*;
-    let mut acc = [_mm512_setzero_pd(); G];
-    for c in 0..w {
-        let xc = _mm512_loadu_pd(xp.add((start + c) * 8));
-        let lc = l.add(c * ld);
-        for (k, a) in acc.iter_mut().enumerate() {
-            *a = _mm512_fmadd_pd(_mm512_set1_pd(*lc.add(k)), xc, *a);
-        }
-    }
-    for (k, a) in acc.iter().enumerate() {
-        let p = xp.add((first + k) * 8);
-        _mm512_storeu_pd(p, _mm512_sub_pd(_mm512_loadu_pd(p), *a));
-    }
-}
-
-/// [`below_columns`] against `len` consecutive rows from `first` (rows of the diagonal
-/// block below the group).
-///
-/// # Safety
-/// As [`below_columns`].
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-#[inline]
-unsafe fn below_columns_at<const G: usize>(
-    xp: *mut f64,
-    l: *const f64,
-    ld: usize,
-    col: usize,
-    first: usize,
     len: usize,
+    row: impl Fn(usize) -> usize,
 ) {
     use std::arch::x86_64::*;
     let mut acc = [_mm512_setzero_pd(); G];
     for i in 0..len {
-        let xr = _mm512_loadu_pd(xp.add((first + i) * 8));
+        let xr = _mm512_loadu_pd(xp.add(row(i) * 8));
         for (k, a) in acc.iter_mut().enumerate() {
             *a = _mm512_fmadd_pd(_mm512_set1_pd(*l.add(k * ld + i)), xr, *a);
         }
