@@ -106,7 +106,8 @@ impl ForkPolicy {
         };
     }
 
-    /// Each way once, then the faster, and the slower again after EXPLORE × ratio blocks.
+    /// Each way once, then the faster, and the slower again after EXPLORE × ratio ×
+    /// backoff blocks (at most MAX_INTERVAL).
     fn next_way(&mut self) -> bool {
         let [inline, forked] = self.avg;
         if forked.is_nan() {

@@ -177,14 +177,10 @@ impl SymCsc {
     /// through the triplet path.
     pub fn combine(parts: &[(&SymCsc, f64)]) -> SymCsc {
         let n = parts.first().map_or(0, |p| p.0.n);
-        let sorted = |m: &SymCsc| {
-            m.n == n
-                && (0..n).all(|c| {
-                    let rows = &m.rows[m.col_ptr[c]..m.col_ptr[c + 1]];
-                    rows.windows(2).all(|w| w[0] < w[1])
-                })
-        };
-        if !parts.iter().all(|(m, _)| sorted(m)) {
+        if !parts
+            .iter()
+            .all(|(m, _)| m.n == n && m.has_sorted_columns())
+        {
             let mut b = TripletBuilder::default();
             for (m, w) in parts {
                 for c in 0..m.n {
@@ -231,6 +227,15 @@ impl SymCsc {
             rows,
             vals,
         }
+    }
+
+    /// Whether every column's rows are strictly increasing (as [`TripletBuilder::build`]
+    /// makes them): sorted, no duplicates.
+    pub fn has_sorted_columns(&self) -> bool {
+        (0..self.n).all(|c| {
+            let rows = &self.rows[self.col_ptr[c]..self.col_ptr[c + 1]];
+            rows.windows(2).all(|w| w[0] < w[1])
+        })
     }
 
     /// Largest |A − Aᵀ| entry relative to the largest |A| entry.

@@ -11,7 +11,7 @@ use faer::sparse::linalg::cholesky::supernodal::{SupernodalLdltRef, SymbolicSupe
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
-use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 use std::cell::RefCell;
 use std::sync::Arc;
@@ -144,14 +144,7 @@ fn lower_union(
     m: &SymCsc,
 ) -> Option<(SymbolicSparseColMat<usize>, Vec<f64>, Vec<f64>)> {
     let n = k.n;
-    let increasing = |a: &SymCsc| {
-        a.n == n
-            && (0..n).all(|c| {
-                let rows = &a.rows[a.col_ptr[c]..a.col_ptr[c + 1]];
-                rows.windows(2).all(|w| w[0] < w[1]) && rows.last().is_none_or(|&r| r < n)
-            })
-    };
-    if !increasing(k) || !increasing(m) {
+    if m.n != n || !k.has_sorted_columns() || !m.has_sorted_columns() {
         return None;
     }
     let cap = k.rows.len().max(m.rows.len());
@@ -203,10 +196,8 @@ fn lower_union_by_triplets(
         ));
     }
     let (k_vals, m_vals) = (kl.val().to_vec(), ml.val().to_vec());
-    let pattern: SparseColMat<usize, f64> = a;
     Ok((
-        pattern
-            .symbolic()
+        a.symbolic()
             .to_owned()
             .map_err(|_| ViaductError::InvalidStep("sparse pattern copy failed".into()))?,
         k_vals,

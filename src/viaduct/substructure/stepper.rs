@@ -600,10 +600,12 @@ impl SubstructureStepper {
             let xb: Vec<f64> = b.iter().map(|&x| xm_b[x] + alpha * xc_b[x]).collect();
             let ub: Vec<f64> = b.iter().map(|&x| u[x]).collect();
             // M_qb has as many columns as the span has interface DOFs (14 on the SML).
-            coupling.push(cols_times(&g.red.m_qb, &xb));
             if advance {
-                let mu = cols_times(&g.red.m_qb, &ub);
+                let (c, mu) = cols_times2(&g.red.m_qb, &xb, &ub);
+                coupling.push(c);
                 gu.push(mu.iter().map(|v| v * gamma).collect::<Vec<f64>>());
+            } else {
+                coupling.push(cols_times(&g.red.m_qb, &xb));
             }
         }
         let mut xq: Vec<Vec<f64>> = self.hq.iter().map(|h| vec![0.0; h.len()]).collect();
@@ -988,6 +990,19 @@ fn cols_times(m: &DMatrix<f64>, x: &[f64]) -> Vec<f64> {
         axpy(simd, &mut y, xj, &m.as_slice()[j * n..(j + 1) * n]);
     }
     y
+}
+
+/// (m x, m y), one pass over m's columns (each sum in the order of [`cols_times`]).
+fn cols_times2(m: &DMatrix<f64>, x: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let simd = crate::viaduct::kernels::simd_available();
+    let n = m.nrows();
+    let (mut ox, mut oy) = (vec![0.0; n], vec![0.0; n]);
+    for (j, (&xj, &yj)) in x.iter().zip(y).enumerate() {
+        let col = &m.as_slice()[j * n..(j + 1) * n];
+        axpy(simd, &mut ox, xj, col);
+        axpy(simd, &mut oy, yj, col);
+    }
+    (ox, oy)
 }
 
 /// (mᵀ x, mᵀ y), one pass over each column of m.
