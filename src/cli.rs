@@ -187,10 +187,33 @@ pub fn main() -> i32 {
             return code;
         }
     };
+    if let Err(msg) = cap_simd_from_env() {
+        report(&msg);
+        return 2;
+    }
     match cli.command {
         Some(Cmd::Run { file }) => batch(&file, cli.quiet, false, cli.format),
         Some(Cmd::Check { file }) => batch(&file, cli.quiet, true, cli.format),
         None if !std::io::stdin().is_terminal() => batch("-", cli.quiet, false, cli.format),
         None => crate::repl::run(cli.quiet),
     }
+}
+
+/// `GUIDEWAY_SIMD=baseline|avx2|avx512` caps the viaduct's vector kernels, so that this
+/// machine reproduces the rounding of a machine of another kind (each level sums in its
+/// own order) or times that kind's kernels; unset, the widest the CPU has is used.
+fn cap_simd_from_env() -> Result<(), String> {
+    use guideway::viaduct::kernels::{cap_simd, SimdLevel};
+    let Ok(v) = std::env::var("GUIDEWAY_SIMD") else {
+        return Ok(());
+    };
+    let level = SimdLevel::from_name(&v).ok_or_else(|| {
+        format!(
+            "error: GUIDEWAY_SIMD={v:?} is not a kernel level\n  hint: baseline, avx2 or \
+             avx512 (this CPU has {}), or unset it for the widest",
+            SimdLevel::detected().name()
+        )
+    })?;
+    cap_simd(level);
+    Ok(())
 }

@@ -9,11 +9,7 @@ pub(crate) fn gemm_tn(a: &[f64], b: &[f64], n: usize) -> DMatrix<f64> {
     let (p, q) = (a.len() / n, b.len() / n);
     let mut c = DMatrix::zeros(p, q);
     #[cfg(target_arch = "x86_64")]
-    if q == 8
-        && a.len() == n * p
-        && b.len() == n * 8
-        && std::arch::is_x86_feature_detected!("avx512f")
-    {
+    if q == 8 && a.len() == n * p && b.len() == n * 8 && super::kernels::avx512_available() {
         // SAFETY: AVX-512F is present (checked above) and the slices hold n × p, n × 8
         // and p × 8 values.
         unsafe { tn8_avx512(a, b, n, c.as_mut_slice()) };
@@ -38,11 +34,7 @@ pub(crate) fn gemm_nn(a: &[f64], y: &[f64], n: usize, q: usize) -> DMatrix<f64> 
     let d = a.len() / n;
     let mut c = DMatrix::zeros(n, q);
     #[cfg(target_arch = "x86_64")]
-    if q == 8
-        && a.len() == n * d
-        && y.len() == d * 8
-        && std::arch::is_x86_feature_detected!("avx512f")
-    {
+    if q == 8 && a.len() == n * d && y.len() == d * 8 && super::kernels::avx512_available() {
         // SAFETY: AVX-512F is present and the slices hold n × d, d × 8 and n × 8 values.
         unsafe { nn8_avx512(c.as_mut_slice(), a, y, n, 1.0) };
         return c;
@@ -60,11 +52,7 @@ pub(crate) fn gemm_sub(w: &mut [f64], a: &[f64], c: &[f64], n: usize) {
     let p = a.len() / n;
     let q = w.len() / n;
     #[cfg(target_arch = "x86_64")]
-    if q == 8
-        && a.len() == n * p
-        && c.len() == p * 8
-        && std::arch::is_x86_feature_detected!("avx512f")
-    {
+    if q == 8 && a.len() == n * p && c.len() == p * 8 && super::kernels::avx512_available() {
         // SAFETY: AVX-512F is present and the slices hold n × 8, n × p and p × 8 values.
         unsafe { nn8_avx512(w, a, c, n, -1.0) };
         return;

@@ -110,14 +110,7 @@ impl Compact {
 
 /// Whether this CPU runs [`Compact::row4_fma`].
 fn has_fma() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    super::kernels::simd_available()
 }
 
 /// Forms r from the committed state.

@@ -2,16 +2,81 @@
 //! three dot products with one vector), with an AVX2/FMA version chosen at run time when
 //! the CPU has it (the crate is built for the x86-64 baseline, which only has SSE2).
 
+/// The instruction sets the viaduct's kernels are written for, narrowest first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum SimdLevel {
+    /// The x86-64 baseline (SSE2, no FMA): portable loops.
+    Baseline,
+    /// AVX2 with FMA.
+    Avx2,
+    /// AVX-512F (with AVX2 and FMA).
+    Avx512,
+}
+
+impl SimdLevel {
+    /// The name `GUIDEWAY_SIMD` takes: `baseline`, `avx2` or `avx512`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SimdLevel::Baseline => "baseline",
+            SimdLevel::Avx2 => "avx2",
+            SimdLevel::Avx512 => "avx512",
+        }
+    }
+
+    /// The level of that name, if it is one.
+    pub fn from_name(s: &str) -> Option<Self> {
+        [SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512]
+            .into_iter()
+            .find(|l| l.name() == s.trim().to_ascii_lowercase())
+    }
+
+    /// The widest level this CPU has.
+    pub fn detected() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let avx2 =
+                std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+            match (avx2, std::is_x86_feature_detected!("avx512f")) {
+                (true, true) => SimdLevel::Avx512,
+                (true, false) => SimdLevel::Avx2,
+                _ => SimdLevel::Baseline,
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            SimdLevel::Baseline
+        }
+    }
+}
+
+/// The widest level the kernels may use (set once, before the first kernel runs).
+static CAP: std::sync::OnceLock<SimdLevel> = std::sync::OnceLock::new();
+
+/// Caps the kernels at `level` for this process, so that a machine reproduces another
+/// kind's rounding (the kernels sum in different orders per level) or times its
+/// kernels. Returns the level now in force: the first cap, or the detected level if a
+/// kernel already ran (the level cannot change mid-run).
+pub fn cap_simd(level: SimdLevel) -> SimdLevel {
+    simd_cap_or(level)
+}
+
+fn simd_cap_or(level: SimdLevel) -> SimdLevel {
+    *CAP.get_or_init(|| SimdLevel::detected().min(level))
+}
+
+/// The level the kernels run at: the detected one, or lower if [`cap_simd`] asked.
+pub fn simd_level() -> SimdLevel {
+    simd_cap_or(SimdLevel::Avx512)
+}
+
 /// Whether the AVX2 + FMA kernels can run here.
 pub fn simd_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    simd_level() >= SimdLevel::Avx2
+}
+
+/// Whether the AVX-512 kernels can run here.
+pub fn avx512_available() -> bool {
+    simd_level() >= SimdLevel::Avx512
 }
 
 /// y += a x.

@@ -43,33 +43,33 @@ fn packed_offset(n: usize, j: usize) -> usize {
     j * n - j * j.saturating_sub(1) / 2
 }
 
-/// The widest kernels this CPU runs: 2 = AVX-512, 1 = AVX2 + FMA, 0 = baseline.
+/// The kernel level: 2 = AVX-512, 1 = AVX2 + FMA, 0 = baseline.
 fn simd() -> u8 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        static LEVEL: std::sync::OnceLock<u8> = std::sync::OnceLock::new();
-        *LEVEL.get_or_init(|| {
-            let avx2 = crate::viaduct::kernels::simd_available();
-            match (avx2, std::is_x86_feature_detected!("avx512f")) {
-                (true, true) => 2,
-                (true, false) => 1,
-                _ => 0,
-            }
-        })
+    use crate::viaduct::kernels::{simd_level, SimdLevel};
+    match simd_level() {
+        SimdLevel::Avx512 => 2,
+        SimdLevel::Avx2 => 1,
+        SimdLevel::Baseline => 0,
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        0
+}
+
+/// The kernel level to run: [`simd`], or in tests a lower level forced on this thread
+/// (so every level's kernels are checked on a CPU that has the widest).
+fn level() -> u8 {
+    #[cfg(test)]
+    if let Some(l) = tests::FORCED.with(|c| c.get()) {
+        return l.min(simd());
     }
+    simd()
 }
 
 /// Run the widest kernel this CPU has: `$wide` (AVX-512), `$avx` (AVX2 + FMA), else
 /// `$body` with a plain multiply-add (the x86-64 baseline has no FMA).
 macro_rules! dispatch {
-    ($wide:path, $avx:ident, $body:ident, $($arg:expr),*) => {{
+    ($wide:path, $avx:path, $body:ident, $($arg:expr),*) => {{
         #[cfg(target_arch = "x86_64")]
-        match simd() {
-            // SAFETY: `simd()` found these features on this CPU; the callers checked
+        match level() {
+            // SAFETY: `level()` is at most what `simd()` found these features on this CPU; the callers checked
             // the lengths the kernels rely on.
             2 => return unsafe { $wide($($arg),*) },
             1 => return unsafe { $avx($($arg),*) },
@@ -104,7 +104,7 @@ impl SymPacked<f32> {
         let (n, j0, j1) = self.checked(&cols, x.len(), y.len());
         dispatch!(
             avx512::sym_f32,
-            sym_avx_f32,
+            avx2::sym_f32,
             sym_body_f32,
             n,
             j0,
@@ -122,7 +122,7 @@ impl SymPacked<f32> {
         let (n, j0, j1) = self.checked(&cols, x.len(), y.len());
         dispatch!(
             avx512::sym_wide,
-            sym_avx_wide,
+            avx2::sym_wide,
             sym_body_wide,
             n,
             j0,
@@ -201,18 +201,6 @@ fn sym_body_wide(
     sym_body::<f32, f64, 8>((n, j0, j1), data, x, y, f64::from, fma)
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn sym_avx_f32(n: usize, j0: usize, j1: usize, data: &[f32], x: &[f32], y: &mut [f32]) {
-    sym_body_f32(n, j0, j1, data, x, y, f32::mul_add)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn sym_avx_wide(n: usize, j0: usize, j1: usize, data: &[f32], x: &[f64], y: &mut [f64]) {
-    sym_body_wide(n, j0, j1, data, x, y, f64::mul_add)
-}
-
 /// y += s a, returning a · x, for a widened from A (W independent partial sums so the
 /// adds do not wait on each other).
 #[inline(always)]
@@ -264,7 +252,7 @@ pub(crate) fn dot_block(a: &[f32], n: usize, x: &[f64], out: &mut [f64]) {
     assert!(x.len().is_multiple_of(n) && out.len() == b * (x.len() / n));
     dispatch!(
         avx512::dot_block,
-        dot_block_avx,
+        avx2::dot_block,
         dot_block_body,
         a,
         n,
@@ -286,7 +274,7 @@ pub(crate) fn axpy_block(a: &[f32], n: usize, s: &[f64], y: &mut [f64], ld: usiz
     assert!(k == 0 || y.len() >= (k - 1) * ld + n);
     dispatch!(
         avx512::axpy_block,
-        axpy_block_avx,
+        avx2::axpy_block,
         axpy_block_body,
         a,
         n,
@@ -355,16 +343,252 @@ fn axpy_block_body(
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn dot_block_avx(a: &[f32], n: usize, x: &[f64], out: &mut [f64]) {
-    dot_block_body(a, n, x, out, f64::mul_add)
+macro_rules! sym_kernel {
+    ($feature:literal, $name:ident, $ta:ty, $t:ty, $w:literal, $vec:ty, $zero:ident, $loada:ident,
+     $load:ident, $store:ident, $set1:ident, $fmadd:ident, $reduce:ident) => {
+        /// y = A x, A packed symmetric (lower triangle by columns, entries of type
+        /// `$ta`, widened exactly to `$t`), k columns.
+        ///
+        /// # Safety
+        /// The instruction set `$feature` must be available; `data` holds n (n + 1)/2
+        /// entries, x and y the same multiple of n.
+        #[target_feature(enable = $feature)]
+        pub unsafe fn $name(n: usize, j0: usize, j1: usize, data: &[$ta], x: &[$t], y: &mut [$t]) {
+            let k = x.len() / n;
+            let mut c0 = 0;
+            while c0 < k {
+                let kb = (k - c0).min(BLOCK);
+                let xp: [*const $t; BLOCK] =
+                    std::array::from_fn(|c| x.as_ptr().add((c0 + c.min(kb - 1)) * n));
+                let yp: [*mut $t; BLOCK] =
+                    std::array::from_fn(|c| y.as_mut_ptr().add((c0 + c.min(kb - 1)) * n));
+                let mut off = super::packed_offset(n, j0);
+                let mut j = j0;
+                // Columns in pairs: below both diagonals, y[i] += A[i, j] x_j +
+                // A[i, j+1] x_{j+1} loads and stores y once for two FMAs and x once
+                // for the two dot products (the single-column pass is bound by those
+                // loads and stores). Each y takes column j's term, then j+1's, as
+                // column by column.
+                while j + 1 < j1 {
+                    let c0p = data.as_ptr().add(off);
+                    let c1p = c0p.add(n - j);
+                    off += 2 * (n - j) - 1;
+                    let r0 = j + 2;
+                    let len = n - r0;
+                    let mut acc0: [$vec; BLOCK] = [$zero(); BLOCK];
+                    let mut acc1: [$vec; BLOCK] = [$zero(); BLOCK];
+                    let x0: [$vec; BLOCK] = std::array::from_fn(|c| $set1(*xp[c].add(j)));
+                    let x1: [$vec; BLOCK] = std::array::from_fn(|c| $set1(*xp[c].add(j + 1)));
+                    let mut b0 = [<$t>::default(); BLOCK];
+                    let mut b1 = [<$t>::default(); BLOCK];
+                    // Row j + 1 of column j.
+                    let a10 = <$t>::from(*c0p.add(1));
+                    for c in 0..kb {
+                        *yp[c].add(j + 1) += a10 * *xp[c].add(j);
+                        b0[c] += a10 * *xp[c].add(j + 1);
+                    }
+                    // Scalar rows up to the first aligned y (see the single column).
+                    let head = (($w - r0 % $w) % $w).min(len);
+                    let full = head + (len - head) / $w * $w;
+                    for i in (0..head).chain(full..len) {
+                        let u = <$t>::from(*c0p.add(2 + i));
+                        let v = <$t>::from(*c1p.add(1 + i));
+                        for c in 0..kb {
+                            let yy = yp[c].add(r0 + i);
+                            *yy += u * *xp[c].add(j);
+                            *yy += v * *xp[c].add(j + 1);
+                            let xi = *xp[c].add(r0 + i);
+                            b0[c] += u * xi;
+                            b1[c] += v * xi;
+                        }
+                    }
+                    let mut i = head;
+                    while i < full {
+                        let u = $loada(c0p.add(2 + i));
+                        let v = $loada(c1p.add(1 + i));
+                        for c in 0..kb {
+                            let yv = $load(yp[c].add(r0 + i));
+                            let yv = $fmadd(v, x1[c], $fmadd(u, x0[c], yv));
+                            $store(yp[c].add(r0 + i), yv);
+                            let xv = $load(xp[c].add(r0 + i));
+                            acc0[c] = $fmadd(u, xv, acc0[c]);
+                            acc1[c] = $fmadd(v, xv, acc1[c]);
+                        }
+                        i += $w;
+                    }
+                    for c in 0..kb {
+                        let (xj, xj1) = (*xp[c].add(j), *xp[c].add(j + 1));
+                        let s0 = $reduce(acc0[c]) + b0[c];
+                        let s1 = $reduce(acc1[c]) + b1[c];
+                        *yp[c].add(j) += <$t>::from(*c0p) * xj + s0;
+                        *yp[c].add(j + 1) += <$t>::from(*c1p) * xj1 + s1;
+                    }
+                    j += 2;
+                }
+                // An odd last column alone.
+                if j < j1 {
+                    let col = data.as_ptr().add(off);
+                    let len = n - j - 1;
+                    let a = col.add(1);
+                    let mut acc: [$vec; BLOCK] = [$zero(); BLOCK];
+                    let xs: [$vec; BLOCK] = std::array::from_fn(|c| $set1(*xp[c].add(j)));
+                    let r0 = j + 1;
+                    // Scalar steps up to the first row whose y is on a 64-byte
+                    // boundary (with y aligned and n a multiple of $w, every
+                    // column's), so the vector stores below do not straddle two
+                    // cache lines.
+                    let head = (($w - r0 % $w) % $w).min(len);
+                    let mut below0 = [<$t>::default(); BLOCK];
+                    for i in 0..head {
+                        let av = <$t>::from(*a.add(i));
+                        for c in 0..kb {
+                            *yp[c].add(r0 + i) += av * *xp[c].add(j);
+                            below0[c] += av * *xp[c].add(r0 + i);
+                        }
+                    }
+                    let full = head + (len - head) / $w * $w;
+                    let mut i = head;
+                    while i < full {
+                        let av = $loada(a.add(i));
+                        for c in 0..kb {
+                            let yv = $load(yp[c].add(r0 + i));
+                            $store(yp[c].add(r0 + i), $fmadd(av, xs[c], yv));
+                            acc[c] = $fmadd(av, $load(xp[c].add(r0 + i)), acc[c]);
+                        }
+                        i += $w;
+                    }
+                    for c in 0..kb {
+                        let xj = *xp[c].add(j);
+                        let mut below = $reduce(acc[c]) + below0[c];
+                        for i in full..len {
+                            let av = <$t>::from(*a.add(i));
+                            *yp[c].add(r0 + i) += av * xj;
+                            below += av * *xp[c].add(r0 + i);
+                        }
+                        *yp[c].add(j) += <$t>::from(*col) * xj + below;
+                    }
+                }
+                c0 += kb;
+            }
+        }
+    };
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn axpy_block_avx(a: &[f32], n: usize, s: &[f64], y: &mut [f64], ld: usize) {
-    axpy_block_body(a, n, s, y, ld, f64::mul_add)
+/// The Φ_r block kernels ([`super::dot_block`], [`super::axpy_block`]) for one instruction
+/// set: `$w` doubles per register `$vec`, `$widen` loading `$w` singles widened.
+macro_rules! block_kernels {
+    ($feature:literal, $w:literal, $vec:ty, $zero:ident, $widen:ident, $load:ident,
+     $store:ident, $set1:ident, $fmadd:ident, $reduce:ident) => {
+        /// out[q k_x + c] = a_q · x_c (see [`super::dot_block`]): each (q, c) sum in eight
+        /// lanes over the full chunks, reduced, then the tail, as a one-column pass would.
+        ///
+        /// # Safety
+        /// The instruction set `$feature` must be available; the lengths are those `super::dot_block` checks.
+        #[target_feature(enable = $feature)]
+        pub unsafe fn dot_block(a: &[f32], n: usize, x: &[f64], out: &mut [f64]) {
+            match a.len() / n {
+                4 => dot_fixed::<4>(a, n, x, out),
+                3 => dot_fixed::<3>(a, n, x, out),
+                2 => dot_fixed::<2>(a, n, x, out),
+                _ => dot_fixed::<1>(a, n, x, out),
+            }
+        }
+
+        #[target_feature(enable = $feature)]
+        unsafe fn dot_fixed<const B: usize>(a: &[f32], n: usize, x: &[f64], out: &mut [f64]) {
+            let kx = x.len() / n;
+            let full = n / $w * $w;
+            let ap: [*const f32; B] = std::array::from_fn(|q| a.as_ptr().add(q * n));
+            let mut c0 = 0;
+            while c0 < kx {
+                let kb = (kx - c0).min(XB);
+                let xp: [*const f64; XB] =
+                    std::array::from_fn(|c| x.as_ptr().add((c0 + c.min(kb - 1)) * n));
+                let mut acc = [[$zero(); B]; XB];
+                let mut i = 0;
+                while i < full {
+                    let av: [$vec; B] = std::array::from_fn(|q| $widen(ap[q].add(i)));
+                    for c in 0..kb {
+                        let xv = $load(xp[c].add(i));
+                        for q in 0..B {
+                            acc[c][q] = $fmadd(av[q], xv, acc[c][q]);
+                        }
+                    }
+                    i += $w;
+                }
+                for c in 0..kb {
+                    for q in 0..B {
+                        let mut s = $reduce(acc[c][q]);
+                        for i in full..n {
+                            s += f64::from(*ap[q].add(i)) * *xp[c].add(i);
+                        }
+                        out[q * kx + c0 + c] = s;
+                    }
+                }
+                c0 += kb;
+            }
+        }
+
+        /// y_c += Σ_q s[q k + c] a_q, the columns q in order (see [`super::axpy_block`]).
+        ///
+        /// # Safety
+        /// The instruction set `$feature` must be available; the lengths are those `super::axpy_block` checks.
+        #[target_feature(enable = $feature)]
+        pub unsafe fn axpy_block(a: &[f32], n: usize, s: &[f64], y: &mut [f64], ld: usize) {
+            match a.len() / n {
+                4 => axpy_fixed::<4>(a, n, s, y, ld),
+                3 => axpy_fixed::<3>(a, n, s, y, ld),
+                2 => axpy_fixed::<2>(a, n, s, y, ld),
+                _ => axpy_fixed::<1>(a, n, s, y, ld),
+            }
+        }
+
+        #[target_feature(enable = $feature)]
+        unsafe fn axpy_fixed<const B: usize>(
+            a: &[f32],
+            n: usize,
+            s: &[f64],
+            y: &mut [f64],
+            ld: usize,
+        ) {
+            let k = s.len() / B;
+            let full = n / $w * $w;
+            let ap: [*const f32; B] = std::array::from_fn(|q| a.as_ptr().add(q * n));
+            // Up to YB columns of y per pass, so each chunk of the B columns of a is loaded
+            // and widened once for all of them.
+            let mut c0 = 0;
+            while c0 < k {
+                let kb = (k - c0).min(YB);
+                let yp: [*mut f64; YB] =
+                    std::array::from_fn(|c| y.as_mut_ptr().add((c0 + c.min(kb - 1)) * ld));
+                let sv: [[$vec; B]; YB] = std::array::from_fn(|c| {
+                    std::array::from_fn(|q| $set1(s[q * k + c0 + c.min(kb - 1)]))
+                });
+                let mut i = 0;
+                while i < full {
+                    let av: [$vec; B] = std::array::from_fn(|q| $widen(ap[q].add(i)));
+                    for c in 0..kb {
+                        let mut yv = $load(yp[c].add(i));
+                        for q in 0..B {
+                            yv = $fmadd(av[q], sv[c][q], yv);
+                        }
+                        $store(yp[c].add(i), yv);
+                    }
+                    i += $w;
+                }
+                for c in 0..kb {
+                    for i in full..n {
+                        let mut v = *yp[c].add(i);
+                        for q in 0..B {
+                            v += f64::from(*ap[q].add(i)) * s[q * k + c0 + c];
+                        }
+                        *yp[c].add(i) = v;
+                    }
+                }
+                c0 += kb;
+            }
+        }
+    };
 }
 
 /// AVX-512 kernels with explicit registers: up to four columns per pass over a matrix
@@ -376,146 +600,14 @@ mod avx512 {
 
     /// Columns per pass.
     const BLOCK: usize = 4;
-
-    macro_rules! sym_kernel {
-        ($name:ident, $ta:ty, $t:ty, $w:literal, $vec:ty, $zero:ident, $loada:ident,
-         $load:ident, $store:ident, $set1:ident, $fmadd:ident, $reduce:ident) => {
-            /// y = A x, A packed symmetric (lower triangle by columns, entries of type
-            /// `$ta`, widened exactly to `$t`), k columns.
-            ///
-            /// # Safety
-            /// AVX-512F must be available; `data` holds n (n + 1)/2 entries, x and y
-            /// the same multiple of n.
-            #[target_feature(enable = "avx512f")]
-            pub unsafe fn $name(
-                n: usize,
-                j0: usize,
-                j1: usize,
-                data: &[$ta],
-                x: &[$t],
-                y: &mut [$t],
-            ) {
-                let k = x.len() / n;
-                let mut c0 = 0;
-                while c0 < k {
-                    let kb = (k - c0).min(BLOCK);
-                    let xp: [*const $t; BLOCK] =
-                        std::array::from_fn(|c| x.as_ptr().add((c0 + c.min(kb - 1)) * n));
-                    let yp: [*mut $t; BLOCK] =
-                        std::array::from_fn(|c| y.as_mut_ptr().add((c0 + c.min(kb - 1)) * n));
-                    let mut off = super::packed_offset(n, j0);
-                    let mut j = j0;
-                    // Columns in pairs: below both diagonals, y[i] += A[i, j] x_j +
-                    // A[i, j+1] x_{j+1} loads and stores y once for two FMAs and x once
-                    // for the two dot products (the single-column pass is bound by those
-                    // loads and stores). Each y takes column j's term, then j+1's, as
-                    // column by column.
-                    while j + 1 < j1 {
-                        let c0p = data.as_ptr().add(off);
-                        let c1p = c0p.add(n - j);
-                        off += 2 * (n - j) - 1;
-                        let r0 = j + 2;
-                        let len = n - r0;
-                        let mut acc0: [$vec; BLOCK] = [$zero(); BLOCK];
-                        let mut acc1: [$vec; BLOCK] = [$zero(); BLOCK];
-                        let x0: [$vec; BLOCK] = std::array::from_fn(|c| $set1(*xp[c].add(j)));
-                        let x1: [$vec; BLOCK] = std::array::from_fn(|c| $set1(*xp[c].add(j + 1)));
-                        let mut b0 = [<$t>::default(); BLOCK];
-                        let mut b1 = [<$t>::default(); BLOCK];
-                        // Row j + 1 of column j.
-                        let a10 = <$t>::from(*c0p.add(1));
-                        for c in 0..kb {
-                            *yp[c].add(j + 1) += a10 * *xp[c].add(j);
-                            b0[c] += a10 * *xp[c].add(j + 1);
-                        }
-                        // Scalar rows up to the first aligned y (see the single column).
-                        let head = (($w - r0 % $w) % $w).min(len);
-                        let full = head + (len - head) / $w * $w;
-                        for i in (0..head).chain(full..len) {
-                            let u = <$t>::from(*c0p.add(2 + i));
-                            let v = <$t>::from(*c1p.add(1 + i));
-                            for c in 0..kb {
-                                let yy = yp[c].add(r0 + i);
-                                *yy += u * *xp[c].add(j);
-                                *yy += v * *xp[c].add(j + 1);
-                                let xi = *xp[c].add(r0 + i);
-                                b0[c] += u * xi;
-                                b1[c] += v * xi;
-                            }
-                        }
-                        let mut i = head;
-                        while i < full {
-                            let u = $loada(c0p.add(2 + i));
-                            let v = $loada(c1p.add(1 + i));
-                            for c in 0..kb {
-                                let yv = $load(yp[c].add(r0 + i));
-                                let yv = $fmadd(v, x1[c], $fmadd(u, x0[c], yv));
-                                $store(yp[c].add(r0 + i), yv);
-                                let xv = $load(xp[c].add(r0 + i));
-                                acc0[c] = $fmadd(u, xv, acc0[c]);
-                                acc1[c] = $fmadd(v, xv, acc1[c]);
-                            }
-                            i += $w;
-                        }
-                        for c in 0..kb {
-                            let (xj, xj1) = (*xp[c].add(j), *xp[c].add(j + 1));
-                            let s0 = $reduce(acc0[c]) + b0[c];
-                            let s1 = $reduce(acc1[c]) + b1[c];
-                            *yp[c].add(j) += <$t>::from(*c0p) * xj + s0;
-                            *yp[c].add(j + 1) += <$t>::from(*c1p) * xj1 + s1;
-                        }
-                        j += 2;
-                    }
-                    // An odd last column alone.
-                    if j < j1 {
-                        let col = data.as_ptr().add(off);
-                        let len = n - j - 1;
-                        let a = col.add(1);
-                        let mut acc: [$vec; BLOCK] = [$zero(); BLOCK];
-                        let xs: [$vec; BLOCK] = std::array::from_fn(|c| $set1(*xp[c].add(j)));
-                        let r0 = j + 1;
-                        // Scalar steps up to the first row whose y is on a 64-byte
-                        // boundary (with y aligned and n a multiple of $w, every
-                        // column's), so the vector stores below do not straddle two
-                        // cache lines.
-                        let head = (($w - r0 % $w) % $w).min(len);
-                        let mut below0 = [<$t>::default(); BLOCK];
-                        for i in 0..head {
-                            let av = <$t>::from(*a.add(i));
-                            for c in 0..kb {
-                                *yp[c].add(r0 + i) += av * *xp[c].add(j);
-                                below0[c] += av * *xp[c].add(r0 + i);
-                            }
-                        }
-                        let full = head + (len - head) / $w * $w;
-                        let mut i = head;
-                        while i < full {
-                            let av = $loada(a.add(i));
-                            for c in 0..kb {
-                                let yv = $load(yp[c].add(r0 + i));
-                                $store(yp[c].add(r0 + i), $fmadd(av, xs[c], yv));
-                                acc[c] = $fmadd(av, $load(xp[c].add(r0 + i)), acc[c]);
-                            }
-                            i += $w;
-                        }
-                        for c in 0..kb {
-                            let xj = *xp[c].add(j);
-                            let mut below = $reduce(acc[c]) + below0[c];
-                            for i in full..len {
-                                let av = <$t>::from(*a.add(i));
-                                *yp[c].add(r0 + i) += av * xj;
-                                below += av * *xp[c].add(r0 + i);
-                            }
-                            *yp[c].add(j) += <$t>::from(*col) * xj + below;
-                        }
-                    }
-                    c0 += kb;
-                }
-            }
-        };
-    }
+    /// Columns of x per pass of a dot block (B × XB sums and B columns in registers).
+    const XB: usize = 3;
+    /// Columns of y per pass of [`axpy_fixed`] (B × YB broadcasts and B columns of a in
+    /// registers).
+    const YB: usize = 5;
 
     sym_kernel!(
+        "avx512f",
         sym_f32,
         f32,
         f32,
@@ -530,9 +622,22 @@ mod avx512 {
         _mm512_reduce_add_ps
     );
     sym_kernel!(
+        "avx512f",
         sym_wide,
         f32,
         f64,
+        8,
+        __m512d,
+        _mm512_setzero_pd,
+        widened,
+        _mm512_loadu_pd,
+        _mm512_storeu_pd,
+        _mm512_set1_pd,
+        _mm512_fmadd_pd,
+        _mm512_reduce_add_pd
+    );
+    block_kernels!(
+        "avx512f",
         8,
         __m512d,
         _mm512_setzero_pd,
@@ -549,122 +654,105 @@ mod avx512 {
     unsafe fn widened(p: *const f32) -> __m512d {
         _mm512_cvtps_pd(_mm256_loadu_ps(p))
     }
+}
 
-    /// out[q k_x + c] = a_q · x_c (see [`super::dot_block`]): each (q, c) sum in eight
-    /// lanes over the full chunks, reduced, then the tail, as a one-column pass would.
-    ///
-    /// # Safety
-    /// AVX-512F must be available; the lengths are those `super::dot_block` checks.
-    #[target_feature(enable = "avx512f")]
-    pub unsafe fn dot_block(a: &[f32], n: usize, x: &[f64], out: &mut [f64]) {
-        match a.len() / n {
-            4 => dot_fixed::<4>(a, n, x, out),
-            3 => dot_fixed::<3>(a, n, x, out),
-            2 => dot_fixed::<2>(a, n, x, out),
-            _ => dot_fixed::<1>(a, n, x, out),
-        }
+/// The same kernels on AVX2 + FMA (16 registers of four doubles or eight singles, where
+/// AVX-512 has 32 of twice the width): three columns per pass, so the packed pairs'
+/// accumulators and broadcasts still fit in registers and H and R are still read once
+/// for the usual three loaded spans; two columns of x per dot block and of y per update.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::*;
+
+    /// Columns per pass.
+    const BLOCK: usize = 3;
+    /// Columns of x per pass of a dot block.
+    const XB: usize = 2;
+    /// Columns of y per pass of an update.
+    const YB: usize = 2;
+
+    sym_kernel!(
+        "avx2,fma",
+        sym_f32,
+        f32,
+        f32,
+        8,
+        __m256,
+        _mm256_setzero_ps,
+        _mm256_loadu_ps,
+        _mm256_loadu_ps,
+        _mm256_storeu_ps,
+        _mm256_set1_ps,
+        _mm256_fmadd_ps,
+        sum_ps
+    );
+    sym_kernel!(
+        "avx2,fma",
+        sym_wide,
+        f32,
+        f64,
+        4,
+        __m256d,
+        _mm256_setzero_pd,
+        widened,
+        _mm256_loadu_pd,
+        _mm256_storeu_pd,
+        _mm256_set1_pd,
+        _mm256_fmadd_pd,
+        sum_pd
+    );
+    block_kernels!(
+        "avx2,fma",
+        4,
+        __m256d,
+        _mm256_setzero_pd,
+        widened,
+        _mm256_loadu_pd,
+        _mm256_storeu_pd,
+        _mm256_set1_pd,
+        _mm256_fmadd_pd,
+        sum_pd
+    );
+
+    /// Four single-precision values from `p`, widened (exactly) to double precision.
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn widened(p: *const f32) -> __m256d {
+        _mm256_cvtps_pd(_mm_loadu_ps(p))
     }
 
-    /// Columns of x per pass of a dot block (B × XB sums and B columns in registers).
-    const XB: usize = 3;
-
-    #[target_feature(enable = "avx512f")]
-    unsafe fn dot_fixed<const B: usize>(a: &[f32], n: usize, x: &[f64], out: &mut [f64]) {
-        let kx = x.len() / n;
-        let full = n / 8 * 8;
-        let ap: [*const f32; B] = std::array::from_fn(|q| a.as_ptr().add(q * n));
-        let mut c0 = 0;
-        while c0 < kx {
-            let kb = (kx - c0).min(XB);
-            let xp: [*const f64; XB] =
-                std::array::from_fn(|c| x.as_ptr().add((c0 + c.min(kb - 1)) * n));
-            let mut acc = [[_mm512_setzero_pd(); B]; XB];
-            let mut i = 0;
-            while i < full {
-                let av: [__m512d; B] = std::array::from_fn(|q| widened(ap[q].add(i)));
-                for c in 0..kb {
-                    let xv = _mm512_loadu_pd(xp[c].add(i));
-                    for q in 0..B {
-                        acc[c][q] = _mm512_fmadd_pd(av[q], xv, acc[c][q]);
-                    }
-                }
-                i += 8;
-            }
-            for c in 0..kb {
-                for q in 0..B {
-                    let mut s = _mm512_reduce_add_pd(acc[c][q]);
-                    for i in full..n {
-                        s += f64::from(*ap[q].add(i)) * *xp[c].add(i);
-                    }
-                    out[q * kx + c0 + c] = s;
-                }
-            }
-            c0 += kb;
-        }
+    /// The sum of the four lanes.
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn sum_pd(v: __m256d) -> f64 {
+        let s = _mm_add_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd::<1>(v));
+        _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)))
     }
 
-    /// y_c += Σ_q s[q k + c] a_q, the columns q in order (see [`super::axpy_block`]).
-    ///
-    /// # Safety
-    /// AVX-512F must be available; the lengths are those `super::axpy_block` checks.
-    #[target_feature(enable = "avx512f")]
-    pub unsafe fn axpy_block(a: &[f32], n: usize, s: &[f64], y: &mut [f64], ld: usize) {
-        match a.len() / n {
-            4 => axpy_fixed::<4>(a, n, s, y, ld),
-            3 => axpy_fixed::<3>(a, n, s, y, ld),
-            2 => axpy_fixed::<2>(a, n, s, y, ld),
-            _ => axpy_fixed::<1>(a, n, s, y, ld),
-        }
+    /// The sum of the eight lanes.
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn sum_ps(v: __m256) -> f32 {
+        let s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps::<1>(v));
+        let s = _mm_add_ps(s, _mm_movehl_ps(s, s));
+        _mm_cvtss_f32(_mm_add_ss(s, _mm_shuffle_ps::<1>(s, s)))
     }
-
-    #[target_feature(enable = "avx512f")]
-    unsafe fn axpy_fixed<const B: usize>(a: &[f32], n: usize, s: &[f64], y: &mut [f64], ld: usize) {
-        let k = s.len() / B;
-        let full = n / 8 * 8;
-        let ap: [*const f32; B] = std::array::from_fn(|q| a.as_ptr().add(q * n));
-        // Up to YB columns of y per pass, so each chunk of the B columns of a is loaded
-        // and widened once for all of them.
-        let mut c0 = 0;
-        while c0 < k {
-            let kb = (k - c0).min(YB);
-            let yp: [*mut f64; YB] =
-                std::array::from_fn(|c| y.as_mut_ptr().add((c0 + c.min(kb - 1)) * ld));
-            let sv: [[__m512d; B]; YB] = std::array::from_fn(|c| {
-                std::array::from_fn(|q| _mm512_set1_pd(s[q * k + c0 + c.min(kb - 1)]))
-            });
-            let mut i = 0;
-            while i < full {
-                let av: [__m512d; B] = std::array::from_fn(|q| widened(ap[q].add(i)));
-                for c in 0..kb {
-                    let mut yv = _mm512_loadu_pd(yp[c].add(i));
-                    for q in 0..B {
-                        yv = _mm512_fmadd_pd(av[q], sv[c][q], yv);
-                    }
-                    _mm512_storeu_pd(yp[c].add(i), yv);
-                }
-                i += 8;
-            }
-            for c in 0..kb {
-                for i in full..n {
-                    let mut v = *yp[c].add(i);
-                    for q in 0..B {
-                        v += f64::from(*ap[q].add(i)) * s[q * k + c0 + c];
-                    }
-                    *yp[c].add(i) = v;
-                }
-            }
-            c0 += kb;
-        }
-    }
-
-    /// Columns of y per pass of [`axpy_fixed`] (B × YB broadcasts and B columns of a in
-    /// registers).
-    const YB: usize = 5;
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    thread_local! {
+        /// The kernel level forced on this test thread (None: the CPU's widest).
+        pub(super) static FORCED: std::cell::Cell<Option<u8>> = const { std::cell::Cell::new(None) };
+    }
+
+    /// Run `check` at every kernel level this CPU has, the portable body included.
+    fn at_every_level(check: impl Fn(u8)) {
+        for l in 0..=simd() {
+            FORCED.with(|c| c.set(Some(l)));
+            check(l);
+        }
+        FORCED.with(|c| c.set(None));
+    }
 
     /// A symmetric test matrix with distinct entries.
     fn sym(n: usize) -> DMatrix<f64> {
@@ -676,6 +764,11 @@ mod tests {
 
     #[test]
     fn packed_products_equal_the_dense_ones() {
+        at_every_level(packed_products_at);
+    }
+
+    /// The packed products at kernel level `lvl` against dense products.
+    fn packed_products_at(lvl: u8) {
         // Sizes around the 8-wide chunks, k = 1 and k = 5 columns.
         for n in [1, 7, 8, 9, 33] {
             for k in [1, 5] {
@@ -689,7 +782,10 @@ mod tests {
                 for (u, v) in y32.iter().zip(want.iter()) {
                     // Single precision: 2^-24 per rounding, n terms.
                     let tol = 4.0 * n as f64 * 6e-8 * (1.0 + v.abs()) * 4.0;
-                    assert!((f64::from(*u) - v).abs() <= tol, "f32 n {n}: {u} vs {v}");
+                    assert!(
+                        (f64::from(*u) - v).abs() <= tol,
+                        "f32 level {lvl} n {n}: {u} vs {v}"
+                    );
                 }
                 // Single-precision entries in double-precision arithmetic: the exact
                 // product of the rounded matrix, to double-precision rounding.
@@ -707,7 +803,7 @@ mod tests {
                 for ((u, b), v) in yw.iter().zip(&yb).zip(want.iter()) {
                     assert!(
                         (u - v).abs() <= 1e-13 * (1.0 + v.abs()),
-                        "wide n {n}: {u} vs {v}"
+                        "wide level {lvl} n {n}: {u} vs {v}"
                     );
                     assert!((b - v).abs() <= 1e-13 * (1.0 + v.abs()), "portable n {n}");
                 }
@@ -717,6 +813,12 @@ mod tests {
 
     #[test]
     fn block_dots_and_updates_equal_the_dense_ones_and_the_column_passes() {
+        at_every_level(block_products_at);
+    }
+
+    /// The block dots and updates at kernel level `lvl` against dense products and the
+    /// one-column passes.
+    fn block_products_at(lvl: u8) {
         // n around the 8-wide chunks; blocks of 1..=4 columns; 1..=5 columns of x (the
         // dot kernel takes them three at a time).
         for n in [3, 8, 21] {
@@ -740,7 +842,11 @@ mod tests {
                         for c in 0..kx {
                             let want = av.dot(&x.column(c));
                             let got = d[q * kx + c];
-                            assert_eq!(got.to_bits(), one[c].to_bits(), "n {n} b {b} kx {kx}");
+                            assert_eq!(
+                                got.to_bits(),
+                                one[c].to_bits(),
+                                "level {lvl} n {n} b {b} kx {kx}"
+                            );
                             assert!((got - want).abs() <= 1e-13 * (1.0 + want.abs()));
                             assert!(
                                 (d_portable[q * kx + c] - want).abs() <= 1e-13 * (1.0 + want.abs())

@@ -230,7 +230,7 @@ impl ShiftedFactor {
     pub fn solve_many_in_place(&self, b: &mut [f64], k: usize) {
         #[cfg(target_arch = "x86_64")]
         if let SymbolicCholeskyRaw::Supernodal(s) = self.symbolic.raw() {
-            if k == 8 && b.len() == 8 * self.n && std::arch::is_x86_feature_detected!("avx512f") {
+            if k == 8 && b.len() == 8 * self.n && crate::viaduct::kernels::avx512_available() {
                 let n = self.n;
                 let identity: Vec<usize>;
                 let (fwd, inv) = match self.symbolic.perm() {
