@@ -10,7 +10,10 @@ use std::io::{IsTerminal, Write};
 #[command(
     name = "guideway",
     version,
-    about = "Maglev train - flexible viaduct dynamics workbench"
+    about = "Maglev train - flexible viaduct dynamics workbench",
+    after_help = "Environment:\n  GUIDEWAY_HISTORY  the REPL's history file (default ~/.guideway_history)\n  \
+                  GUIDEWAY_SIMD     baseline | avx2 | avx512: cap the viaduct's vector kernels \
+                  (default: the widest this CPU has)"
 )]
 struct Cli {
     /// No progress bars or chatter: only query results and errors.
@@ -199,9 +202,9 @@ pub fn main() -> i32 {
     }
 }
 
-/// `GUIDEWAY_SIMD=baseline|avx2|avx512` caps the viaduct's vector kernels, so that this
-/// machine reproduces the rounding of a machine of another kind (each level sums in its
-/// own order) or times that kind's kernels; unset, the widest the CPU has is used.
+/// `GUIDEWAY_SIMD=baseline|avx2|avx512` caps guideway's own vector kernels, so that this
+/// machine runs and times the kernels of a machine of another kind (each level sums in
+/// its own order: the results agree to rounding); unset, the widest the CPU has is used.
 fn cap_simd_from_env() -> Result<(), String> {
     use guideway::viaduct::kernels::{cap_simd, SimdLevel};
     let Ok(v) = std::env::var("GUIDEWAY_SIMD") else {

@@ -52,10 +52,11 @@ impl SimdLevel {
 /// The widest level the kernels may use (set once, before the first kernel runs).
 static CAP: std::sync::OnceLock<SimdLevel> = std::sync::OnceLock::new();
 
-/// Caps the kernels at `level` for this process, so that a machine reproduces another
-/// kind's rounding (the kernels sum in different orders per level) or times its
-/// kernels. Returns the level now in force: the first cap, or the detected level if a
-/// kernel already ran (the level cannot change mid-run).
+/// Caps guideway's own kernels at `level` for this process, so that a machine runs (and
+/// times) the kernels another kind of CPU would; each level sums in its own order, so the
+/// levels agree to rounding. The linear-algebra library's dense and sparse kernels (faer)
+/// choose their own width and are not capped. Returns the level now in force: the first
+/// cap, or the detected level if a kernel already ran (the level cannot change mid-run).
 pub fn cap_simd(level: SimdLevel) -> SimdLevel {
     simd_cap_or(level)
 }
