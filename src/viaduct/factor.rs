@@ -290,6 +290,9 @@ impl Blocks {
     fn forward(&self, x: &mut [f64]) {
         for nd in &self.nodes {
             match nd.k {
+                1 => self.forward_node_small::<1>(nd, x),
+                2 => self.forward_node_small::<2>(nd, x),
+                3 => self.forward_node_small::<3>(nd, x),
                 6 => self.forward_node::<6>(nd, x),
                 12 => self.forward_node::<12>(nd, x),
                 _ => self.forward_node_any(nd, x),
@@ -301,6 +304,9 @@ impl Blocks {
     fn backward(&self, x: &mut [f64]) {
         for nd in self.nodes.iter().rev() {
             match nd.k {
+                1 => self.backward_node_small::<1>(nd, x),
+                2 => self.backward_node_small::<2>(nd, x),
+                3 => self.backward_node_small::<3>(nd, x),
                 6 => self.backward_node::<6>(nd, x),
                 12 => self.backward_node::<12>(nd, x),
                 _ => self.backward_node_any(nd, x),
@@ -352,6 +358,64 @@ impl Blocks {
         }
         for (c, col) in inv.chunks_exact(K).enumerate() {
             xs[c] = dot::<K>(col.try_into().unwrap(), &acc);
+        }
+    }
+
+    /// [`Self::forward_node_any`] for a narrow node of fixed width, in the same order of
+    /// operations (so the same rounding): an AMD-ordered beam factor is mostly nodes of
+    /// one or two columns, where the general loops cost more in set-up than in arithmetic.
+    #[inline(always)]
+    fn forward_node_small<const K: usize>(&self, nd: &Node, x: &mut [f64]) {
+        let (inv, below, rows) = self.parts(nd);
+        let inv = &inv[..K * K];
+        let (head, tail) = x.split_at_mut(nd.col + K);
+        let xs: &mut [f64; K] = (&mut head[nd.col..]).try_into().unwrap();
+        // Locals, not `xs`: the compiler cannot tell `tail` from `head` apart, so it
+        // would reload `xs` after every store to `tail`.
+        let b = *xs;
+        let mut y = [0.0; K];
+        for i in (0..K).rev() {
+            let mut s = -0.0; // where `Iterator::sum` starts
+            for c in 0..=i {
+                s += inv[c * K + i] * b[c];
+            }
+            y[i] = s;
+        }
+        *xs = y;
+        let base = nd.col + K;
+        for (row, l) in rows.iter().zip(below.chunks_exact(K)) {
+            let l: &[f64; K] = l.try_into().unwrap();
+            let mut d = -0.0; // where `Iterator::sum` starts
+            for c in 0..K {
+                d += l[c] * y[c];
+            }
+            tail[*row as usize - base] -= d;
+        }
+    }
+
+    /// [`Self::backward_node_any`] for a narrow node of fixed width, in the same order.
+    #[inline(always)]
+    fn backward_node_small<const K: usize>(&self, nd: &Node, x: &mut [f64]) {
+        let (inv, below, rows) = self.parts(nd);
+        let inv = &inv[..K * K];
+        let (head, tail) = x.split_at_mut(nd.col + K);
+        let xs: &mut [f64; K] = (&mut head[nd.col..]).try_into().unwrap();
+        let base = nd.col + K;
+        // Updated in registers (in `xs`, each row would store and reload them).
+        let mut a = *xs;
+        for (row, l) in rows.iter().zip(below.chunks_exact(K)) {
+            let l: &[f64; K] = l.try_into().unwrap();
+            let t = tail[*row as usize - base];
+            for c in 0..K {
+                a[c] -= l[c] * t;
+            }
+        }
+        for c in 0..K {
+            let mut s = -0.0; // where `Iterator::sum` starts
+            for i in c..K {
+                s += inv[c * K + i] * a[i];
+            }
+            xs[c] = s;
         }
     }
 
@@ -494,6 +558,38 @@ mod tests {
             })
             .fold(0.0f64, f64::max);
         assert!(r < 1e-12, "residual {r:e}");
+    }
+
+    /// The narrow-node kernels give the general loops' results bit for bit (they run the
+    /// same operations in the same order), node by node, forward and backward.
+    #[test]
+    fn narrow_node_kernels_match_the_general_loops_bitwise() {
+        let n = 400;
+        let (a, _) = spd(n);
+        let Form::Blocks(f) = Factor::new(&a, "test").unwrap().form else {
+            panic!("expected the block form");
+        };
+        let x0: Vec<f64> = (0..n).map(crate::viaduct::probe_load::probe_load).collect();
+        let mut seen = [0usize; 4];
+        for nd in f.nodes.iter().filter(|nd| nd.k <= 3) {
+            seen[nd.k] += 1;
+            let (mut p, mut q) = (x0.clone(), x0.clone());
+            match nd.k {
+                1 => f.forward_node_small::<1>(nd, &mut p),
+                2 => f.forward_node_small::<2>(nd, &mut p),
+                _ => f.forward_node_small::<3>(nd, &mut p),
+            }
+            f.forward_node_any(nd, &mut q);
+            assert!(p.iter().zip(&q).all(|(u, v)| u.to_bits() == v.to_bits()));
+            match nd.k {
+                1 => f.backward_node_small::<1>(nd, &mut p),
+                2 => f.backward_node_small::<2>(nd, &mut p),
+                _ => f.backward_node_small::<3>(nd, &mut p),
+            }
+            f.backward_node_any(nd, &mut q);
+            assert!(p.iter().zip(&q).all(|(u, v)| u.to_bits() == v.to_bits()));
+        }
+        assert!(seen[1] > 0 && seen[2] > 0, "node widths seen: {seen:?}");
     }
 
     #[test]
