@@ -196,28 +196,13 @@ impl ForceBank {
         self.law.is_empty()
     }
 
-    /// Group means of (e, ė, Δi) and, for rigid-magnet groups, their slopes along x.
-    fn group_inputs(
-        &self,
-        c: &ControllerGroup,
-        gap: &[f64],
-        rate: &[f64],
-        current: &[f64],
-    ) -> ([f64; 3], [f64; 3]) {
-        let n = (c.end - c.start) as f64;
-        let (mut m, mut sl) = ([0.0; 3], [0.0; 3]);
-        for p in c.start..c.end {
-            let v = [gap[p] - self.h_ref[p], rate[p], current[p] - self.i0[p]];
-            for k in 0..3 {
-                m[k] += v[k];
-                sl[k] += self.xi[p] * v[k];
-            }
+    /// The per-pole constants a group's inputs are read against.
+    fn poles(&self) -> PoleConsts<'_> {
+        PoleConsts {
+            h_ref: &self.h_ref,
+            xi: &self.xi,
+            i0: &self.i0,
         }
-        for k in 0..3 {
-            m[k] /= n;
-            sl[k] = if c.sxx > 0.0 { sl[k] / c.sxx } else { 0.0 };
-        }
-        (m, sl)
     }
 
     /// Trial states at t + dt for trial gaps `gap` and rates `rate` (one per pole).
@@ -227,17 +212,15 @@ impl ForceBank {
         self.rate_t.copy_from_slice(rate);
         let half = 0.5 * dt;
         self.fill_slot_errors(gap);
-        for ci in 0..self.groups.len() {
-            let ch = self.groups[ci];
-            let (out, slope) = self.group_output(ci, &ch, half, gap, rate);
-            for p in ch.start..ch.end {
-                self.drive[p] = out + self.xi[p] * slope;
-            }
-            if !self.all_voltage {
+        // Every group's drive first, then the coils: a group reads only its own poles'
+        // trial currents, so the order changes no result.
+        self.drive_groups(half, gap, rate);
+        if !self.all_voltage {
+            for ci in 0..self.groups.len() {
+                let ch = self.groups[ci];
                 self.coils(ch.law, ch.start..ch.end, dt, gap);
             }
-        }
-        if self.all_voltage {
+        } else {
             // One straight loop over every pole.
             let law = ControlLaw::Voltage {
                 kp: 0.0,
@@ -255,65 +238,61 @@ impl ForceBank {
         }
     }
 
-    /// Controller output of group `ci` for the trial gaps: (output at the centroid,
-    /// slope along the magnet), with the group's integral advanced.
-    fn group_output(
-        &mut self,
-        ci: usize,
-        ch: &ControllerGroup,
-        half: f64,
-        gap: &[f64],
-        rate: &[f64],
-    ) -> (f64, f64) {
-        // The current feedback (LQR) uses the latest trial current: the coupled
-        // iteration converges it to the implicit value. Per-pole groups (the common
-        // case) skip the means and the slope fit.
-        let (m, sl) = if ch.end == ch.start + 1 {
-            let p = ch.start;
-            let m = [
-                gap[p] - self.h_ref[p],
-                rate[p],
-                self.current_t[p] - self.i0[p],
-            ];
-            (m, [0.0; 3])
-        } else {
-            self.group_inputs(ch, gap, rate, &self.current_t)
+    /// Every group's controller output for the trial gaps, spread over its poles as
+    /// `drive` (output at the centroid + ξ · slope along the magnet), with the groups'
+    /// integrals advanced. The fields are borrowed apart so that the loop keeps their
+    /// addresses in registers (through `&mut self` each store would reload them).
+    fn drive_groups(&mut self, half: f64, gap: &[f64], rate: &[f64]) {
+        let ForceBank {
+            groups,
+            group_slots,
+            slot_err,
+            integral,
+            integral_t,
+            group_error,
+            group_error_t,
+            drive,
+            current_t,
+            ..
+        } = self;
+        let poles = PoleConsts {
+            h_ref: &self.h_ref,
+            xi: &self.xi,
+            i0: &self.i0,
         };
-        // Only integrating laws need the magnet's mean (levitation PD skips it).
-        let e_int = if !ch.law.has_integral() {
-            m[0]
-        } else {
-            self.integral_error(ci, ch, m[0])
-        };
-        self.group_error_t[ci] = e_int;
-        // Trapezoidal ż = e − leak·z.
-        let leak = half * ch.law.leak();
-        let z1 = (self.integral[ci] * (1.0 - leak) + half * (self.group_error[ci] + e_int))
-            / (1.0 + leak);
-        self.integral_t[ci] = z1;
-        let out = ch.law.output(m[0], m[1], m[2], z1);
-        // Rigid-magnet groups: the fitted error at each pole (integral on the mean).
-        let slope = if ch.sxx > 0.0 {
-            ch.law.output(sl[0], sl[1], sl[2], 0.0)
-        } else {
-            0.0
-        };
-        (out, slope)
-    }
-
-    /// The error the group's integral acts on: the magnet's mean gap error, or for an
-    /// opposed guidance pair half the difference of the two magnets' means. `own_mean`
-    /// is the group's mean, reused when the group is the whole slot.
-    fn integral_error(&self, ci: usize, ch: &ControllerGroup, own_mean: f64) -> f64 {
-        let (own_slot, opposed) = self.group_slots[ci];
-        let own = if ch.slot == (ch.start, ch.end) {
-            own_mean
-        } else {
-            self.slot_err[own_slot as usize]
-        };
-        match ch.opposed {
-            Some(_) => 0.5 * (own - self.slot_err[opposed as usize]),
-            None => own,
+        for (ci, ch) in groups.iter().enumerate() {
+            // The current feedback (LQR) uses the latest trial current: the coupled
+            // iteration converges it to the implicit value. Per-pole groups (the common
+            // case) skip the means and the slope fit.
+            let (m, sl) = if ch.end == ch.start + 1 {
+                let p = ch.start;
+                let m = [gap[p] - poles.h_ref[p], rate[p], current_t[p] - poles.i0[p]];
+                (m, [0.0; 3])
+            } else {
+                poles.group_inputs(ch, gap, rate, current_t)
+            };
+            // Only integrating laws need the magnet's mean (levitation PD skips it).
+            let e_int = if !ch.law.has_integral() {
+                m[0]
+            } else {
+                integral_error(group_slots[ci], slot_err, ch, m[0])
+            };
+            group_error_t[ci] = e_int;
+            // Trapezoidal ż = e − leak·z.
+            let leak = half * ch.law.leak();
+            let z1 =
+                (integral[ci] * (1.0 - leak) + half * (group_error[ci] + e_int)) / (1.0 + leak);
+            integral_t[ci] = z1;
+            let out = ch.law.output(m[0], m[1], m[2], z1);
+            // Rigid-magnet groups: the fitted error at each pole (integral on the mean).
+            let slope = if ch.sxx > 0.0 {
+                ch.law.output(sl[0], sl[1], sl[2], 0.0)
+            } else {
+                0.0
+            };
+            for p in ch.start..ch.end {
+                drive[p] = out + poles.xi[p] * slope;
+            }
         }
     }
 
@@ -459,9 +438,9 @@ impl ForceBank {
                 self.flux[p] = em.flux(s, self.i0[p], em.h0);
                 self.current[p] = em.current(s, self.flux[p], gap[p]);
             }
-            let (m, sl) = self.group_inputs(&ch, gap, rate, &self.current);
+            let (m, sl) = self.poles().group_inputs(&ch, gap, rate, &self.current);
             self.group_error[ci] = if ch.law.has_integral() {
-                self.integral_error(ci, &ch, m[0])
+                integral_error(self.group_slots[ci], &self.slot_err, &ch, m[0])
             } else {
                 m[0]
             };
@@ -486,5 +465,59 @@ impl ForceBank {
         self.current_t.copy_from_slice(&self.current);
         self.force_t.copy_from_slice(&self.force);
         self.flux_t.copy_from_slice(&self.flux);
+    }
+}
+
+/// The per-pole constants a group's inputs are read against.
+struct PoleConsts<'a> {
+    h_ref: &'a [f64],
+    xi: &'a [f64],
+    i0: &'a [f64],
+}
+
+impl PoleConsts<'_> {
+    /// Group means of (e, ė, Δi) and, for rigid-magnet groups, their slopes along x.
+    fn group_inputs(
+        &self,
+        c: &ControllerGroup,
+        gap: &[f64],
+        rate: &[f64],
+        current: &[f64],
+    ) -> ([f64; 3], [f64; 3]) {
+        let n = (c.end - c.start) as f64;
+        let (mut m, mut sl) = ([0.0; 3], [0.0; 3]);
+        for p in c.start..c.end {
+            let v = [gap[p] - self.h_ref[p], rate[p], current[p] - self.i0[p]];
+            for k in 0..3 {
+                m[k] += v[k];
+                sl[k] += self.xi[p] * v[k];
+            }
+        }
+        for k in 0..3 {
+            m[k] /= n;
+            sl[k] = if c.sxx > 0.0 { sl[k] / c.sxx } else { 0.0 };
+        }
+        (m, sl)
+    }
+}
+
+/// The error a group's integral acts on: the magnet's mean gap error, or for an opposed
+/// guidance pair half the difference of the two magnets' means. `slots` are the group's
+/// own and opposed slot in `slot_err` (the slots' mean errors); `own_mean` is the
+/// group's mean, reused when the group is the whole slot.
+fn integral_error(
+    (own_slot, opposed): (u32, u32),
+    slot_err: &[f64],
+    ch: &ControllerGroup,
+    own_mean: f64,
+) -> f64 {
+    let own = if ch.slot == (ch.start, ch.end) {
+        own_mean
+    } else {
+        slot_err[own_slot as usize]
+    };
+    match ch.opposed {
+        Some(_) => 0.5 * (own - slot_err[opposed as usize]),
+        None => own,
     }
 }
