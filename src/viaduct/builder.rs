@@ -380,7 +380,7 @@ impl Build<'_> {
         let rows: [Vec<(usize, f64)>; 10] = std::array::from_fn(|k| all[ROW_DOFS[k]].clone());
         let (row_start, entries) = Carrier::pack_rows(&rows);
         let folded = Carrier::fold_rows(&rows);
-        Carrier {
+        let mut carrier = Carrier {
             s0,
             s1,
             element: idx,
@@ -392,8 +392,10 @@ impl Build<'_> {
             to_local: [[e2.dot(&ly), e2.dot(&nz)], [e3.dot(&ly), e3.dot(&nz)]],
             row_start,
             entries,
-            folded,
-        }
+            weights: Box::default(),
+        };
+        carrier.weights = carrier.weight_polys(&folded);
+        carrier
     }
 
     fn finish(self) -> Result<Viaduct, ViaductError> {

@@ -8,7 +8,6 @@
 //! coupling repeats the trial two or three times, so the lists are built once per step.
 //! Poles at the same place share one list ([`SharedPlaces`]).
 
-use super::rail_map::ROW_DOFS;
 use super::shared_places::SharedPlaces;
 use super::structure::{side_index, Viaduct};
 use crate::track::Side;
@@ -174,19 +173,18 @@ impl Half {
             let own = first[q] as usize == offset + q;
             if let Some(p) = own.then(|| via.locate(side, s)).flatten() {
                 let c = &via.rails[side_index(side)].carriers[p.carrier];
-                let (cy, cz) = c.coefficients(p.xi);
-                for (dof, f) in c.folded.iter() {
-                    let (mut wy, mut wz) = (0.0, 0.0);
-                    for k in 0..ROW_DOFS.len() {
-                        wy += f[k] * cy[k];
-                        wz += f[k] * cz[k];
-                    }
+                for w in c.weights.iter() {
+                    let (wy, wz) = w.at(p.xi);
                     if wy != 0.0 || wz != 0.0 {
-                        self.weights.push(Weight { dof: *dof, wy, wz });
+                        self.weights.push(Weight { dof: w.dof, wy, wz });
                     }
                 }
                 if let Some(su) = static_u {
-                    sd = via.rail_value(side, p, su);
+                    // The weights are the rail displacement's coefficients too.
+                    for w in &self.weights[start..] {
+                        sd[0] += w.wy * su[w.dof];
+                        sd[1] += w.wz * su[w.dof];
+                    }
                 }
             }
             self.ranges.push((start as u32, self.weights.len() as u32));

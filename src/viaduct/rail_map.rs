@@ -7,7 +7,7 @@
 //! two are exact transposes (reciprocity). Within one element the track frame is taken at
 //! the element midpoint (an error of order L_e/R ≈ 1e-4 rad on the tightest curves).
 
-use super::timoshenko::bending_shape;
+use super::timoshenko::{bending_shape, bending_shape_monomials};
 use crate::track::Side;
 use serde::{Deserialize, Serialize};
 
@@ -51,9 +51,29 @@ pub struct Carrier {
     /// one cache miss, not ten.
     pub row_start: [u32; 11],
     pub entries: Box<[(usize, f64)]>,
-    /// The same rows folded per reduced unknown: each distinct DOF with its coefficient in
-    /// each row, so that a pole's weights are ten products per DOF, without a search.
-    pub folded: Box<[(usize, [f64; 10])]>,
+    /// A pole's weights on each reduced unknown as cubics in ξ ([`Carrier::weight_polys`]).
+    pub weights: Box<[WeightPoly]>,
+}
+
+/// The (y, z) weights of one reduced unknown on a carrier as cubics in ξ: the rows folded
+/// per unknown, times the shape coefficients of [`Carrier::coefficients`], whose entries
+/// are all cubic (Hermite/Timoshenko) or linear (the offset terms) in ξ. A pole then costs
+/// two Horner evaluations per unknown instead of the shape functions and twenty products.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WeightPoly {
+    pub dof: usize,
+    /// `[c0, c1, c2, c3]` of the y and the z weight.
+    pub y: [f64; 4],
+    pub z: [f64; 4],
+}
+
+impl WeightPoly {
+    /// The (y, z) weights at ξ.
+    #[inline]
+    pub fn at(&self, xi: f64) -> (f64, f64) {
+        let horner = |c: &[f64; 4]| ((c[3] * xi + c[2]) * xi + c[1]) * xi + c[0];
+        (horner(&self.y), horner(&self.z))
+    }
 }
 
 impl Carrier {
@@ -68,7 +88,8 @@ impl Carrier {
         (start, entries.into_boxed_slice())
     }
 
-    /// The rows folded per reduced unknown (see [`Carrier::folded`]).
+    /// The rows folded per reduced unknown: each distinct DOF with its coefficient in each
+    /// row.
     pub fn fold_rows(rows: &[Vec<(usize, f64)>; 10]) -> Box<[(usize, [f64; 10])]> {
         let mut out: Vec<(usize, [f64; 10])> = Vec::new();
         for (k, r) in rows.iter().enumerate() {
@@ -123,6 +144,57 @@ impl Carrier {
     }
 }
 
+impl Carrier {
+    /// [`Carrier::coefficients`] as cubics in ξ (`[c0, c1, c2, c3]` per entry).
+    fn coefficient_polys(&self) -> ([[f64; 4]; 10], [[f64; 4]; 10]) {
+        let ny = bending_shape_monomials(self.length, self.phi_y);
+        let nz = bending_shape_monomials(self.length, self.phi_z);
+        let neg = |c: [f64; 4]| c.map(|v| -v);
+        let mut rv = [[0.0; 4]; 12];
+        let mut rw = [[0.0; 4]; 12];
+        rv[1] = ny[0];
+        rv[5] = ny[1];
+        rv[7] = ny[2];
+        rv[11] = ny[3];
+        rw[2] = nz[0];
+        rw[4] = neg(nz[1]);
+        rw[8] = nz[2];
+        rw[10] = neg(nz[3]);
+        rv[3] = [-self.ez, self.ez, 0.0, 0.0];
+        rv[9] = [0.0, -self.ez, 0.0, 0.0];
+        rw[3] = [self.ey, -self.ey, 0.0, 0.0];
+        rw[9] = [0.0, self.ey, 0.0, 0.0];
+        let t = self.to_local;
+        let mut cy = [[0.0; 4]; 10];
+        let mut cz = [[0.0; 4]; 10];
+        for (k, &d) in ROW_DOFS.iter().enumerate() {
+            for j in 0..4 {
+                cy[k][j] = t[0][0] * rv[d][j] + t[1][0] * rw[d][j];
+                cz[k][j] = t[0][1] * rv[d][j] + t[1][1] * rw[d][j];
+            }
+        }
+        (cy, cz)
+    }
+
+    /// The weight cubics of the rows `folded` ([`Carrier::fold_rows`]); unknowns whose
+    /// weights vanish at every ξ are left out.
+    pub fn weight_polys(&self, folded: &[(usize, [f64; 10])]) -> Box<[WeightPoly]> {
+        let (cy, cz) = self.coefficient_polys();
+        let fold = |c: &[[f64; 4]; 10], f: &[f64; 10]| {
+            std::array::from_fn(|j| (0..ROW_DOFS.len()).map(|k| f[k] * c[k][j]).sum::<f64>())
+        };
+        folded
+            .iter()
+            .map(|(dof, f)| WeightPoly {
+                dof: *dof,
+                y: fold(&cy, f),
+                z: fold(&cz, f),
+            })
+            .filter(|w| w.y.iter().chain(&w.z).any(|&c| c != 0.0))
+            .collect()
+    }
+}
+
 /// A located rail point: carrier index on its side's line, and ξ in [0, 1].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RailPoint {
@@ -171,5 +243,63 @@ impl RailLine {
         let c = &self.carriers[k];
         let xi = ((s - c.s0) / (c.s1 - c.s0)).clamp(0.0, 1.0);
         Some(RailPoint { carrier: k, xi })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::track::StraightAlignment;
+    use crate::viaduct::{RailSpec, Viaduct, ViaductSpec};
+
+    /// The weight cubics against the shape coefficients folded directly, on rail units and
+    /// on girder carriers loaded through their rail offset (the linear terms), at ξ across
+    /// every carrier, both ends included.
+    #[test]
+    fn weight_cubics_are_the_folded_shape_coefficients() {
+        let route = StraightAlignment {
+            length: 2.0 * 24.768,
+            gauge: 2.24,
+        };
+        let units = ViaductSpec::sml(2);
+        let girder = ViaductSpec {
+            rails: RailSpec::None,
+            ..ViaductSpec::sml(2)
+        };
+        for spec in [units, girder] {
+            let v = Viaduct::build(&spec, &route).unwrap();
+            let mut offsets = 0;
+            for c in v.rails.iter().flat_map(|l| &l.carriers) {
+                offsets += usize::from(c.ey != 0.0 || c.ez != 0.0);
+                let rows = std::array::from_fn(|k| c.row(k).to_vec());
+                let folded = super::Carrier::fold_rows(&rows);
+                for i in 0..=16 {
+                    let xi = i as f64 / 16.0;
+                    let (cy, cz) = c.coefficients(xi);
+                    let direct: Vec<(usize, f64, f64)> = folded
+                        .iter()
+                        .map(|(dof, f)| {
+                            let dot = |c: &[f64; 10]| (0..10).map(|k| f[k] * c[k]).sum::<f64>();
+                            (*dof, dot(&cy), dot(&cz))
+                        })
+                        .collect();
+                    let scale = direct
+                        .iter()
+                        .fold(0.0_f64, |m, d| m.max(d.1.abs()).max(d.2.abs()));
+                    assert!(scale > 0.1);
+                    for (dof, wy, wz) in direct {
+                        let (py, pz) = c
+                            .weights
+                            .iter()
+                            .find(|w| w.dof == dof)
+                            .map_or((0.0, 0.0), |w| w.at(xi));
+                        assert!(
+                            (py - wy).abs() <= 1e-13 * scale && (pz - wz).abs() <= 1e-13 * scale,
+                            "dof {dof} at {xi}: ({py}, {pz}) vs ({wy}, {wz})"
+                        );
+                    }
+                }
+            }
+            assert_eq!(offsets > 0, matches!(spec.rails, RailSpec::None));
+        }
     }
 }

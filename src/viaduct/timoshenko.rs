@@ -162,10 +162,45 @@ pub fn bending_shape(xi: f64, l: f64, phi: f64) -> [f64; 4] {
     ]
 }
 
+/// [`bending_shape`] as polynomials in ξ: `[c0, c1, c2, c3]` per function, value
+/// c0 + c1 ξ + c2 ξ² + c3 ξ³ (so that a fixed combination of them can be folded once).
+pub fn bending_shape_monomials(l: f64, phi: f64) -> [[f64; 4]; 4] {
+    let d = 1.0 + phi;
+    [
+        [(1.0 + phi) / d, -phi / d, -3.0 / d, 2.0 / d],
+        [
+            0.0,
+            l * (1.0 + 0.5 * phi) / d,
+            -l * (2.0 + 0.5 * phi) / d,
+            l / d,
+        ],
+        [0.0, phi / d, 3.0 / d, -2.0 / d],
+        [0.0, -0.5 * l * phi / d, l * (0.5 * phi - 1.0) / d, l / d],
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::SVector;
+
+    #[test]
+    fn the_shape_monomials_are_the_shape_functions() {
+        for (l, phi) in [(1.0, 0.0), (2.6, 0.03), (0.5, 1.7)] {
+            let c = bending_shape_monomials(l, phi);
+            for i in 0..=20 {
+                let xi = i as f64 / 20.0;
+                let n = bending_shape(xi, l, phi);
+                for (ci, ni) in c.iter().zip(n) {
+                    let v = ((ci[3] * xi + ci[2]) * xi + ci[1]) * xi + ci[0];
+                    assert!(
+                        (v - ni).abs() <= 1e-14 * l.max(1.0),
+                        "{l} {phi} {xi}: {v} vs {ni}"
+                    );
+                }
+            }
+        }
+    }
 
     fn section() -> BeamSection {
         BeamSection {
