@@ -280,8 +280,10 @@ impl ForceBank {
             group_error_t[ci] = e_int;
             // Trapezoidal ż = e − leak·z.
             let leak = half * ch.law.leak();
-            let z1 =
-                (integral[ci] * (1.0 - leak) + half * (group_error[ci] + e_int)) / (1.0 + leak);
+            let z1 = integral[ci] * (1.0 - leak) + half * (group_error[ci] + e_int);
+            // Without a leak the division is by exactly 1 (most groups: it would cost a
+            // divide per group and step).
+            let z1 = if leak == 0.0 { z1 } else { z1 / (1.0 + leak) };
             integral_t[ci] = z1;
             let out = ch.law.output(m[0], m[1], m[2], z1);
             // Rigid-magnet groups: the fitted error at each pole (integral on the mean).

@@ -115,20 +115,16 @@ impl ControlLaw {
                 // reverse. A command that would drive it through zero leaves the coil
                 // empty (no force, no voltage across it) until the command rises again.
                 // Without this a coil driven below zero would attract again (F ∝ λ²),
-                // turning its own loop's feedback positive.
-                if lam <= 0.0 {
-                    return CoilTrial {
-                        flux: 0.0,
-                        current: 0.0,
-                        voltage: 0.0,
-                        force: 0.0,
-                    };
-                }
+                // turning its own loop's feedback positive. Selects, not an early return,
+                // so that a loop over many coils vectorises (the same values bit for bit,
+                // a NaN flux included).
+                let empty = lam <= 0.0;
+                let keep = |v: f64| if empty { 0.0 } else { v };
                 CoilTrial {
-                    flux: lam,
-                    current: lam * h * c.inv_2k,
-                    voltage: v1,
-                    force: lam * lam * c.inv_4k,
+                    flux: keep(lam),
+                    current: keep(lam * h * c.inv_2k),
+                    voltage: keep(v1),
+                    force: keep(lam * lam * c.inv_4k),
                 }
             }
             ControlLaw::Current { .. } => {
