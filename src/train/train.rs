@@ -577,8 +577,7 @@ impl Train {
             ("gaps", gaps.len()),
             ("rates", rates.len()),
         ])?;
-        self.g.mul_into(&state.u, gaps);
-        self.g.mul_into(&state.v, rates);
+        self.g.mul2_into(&state.u, &state.v, gaps, rates);
         for p in 0..gaps.len() {
             gaps[p] = self.bank.h_ref[p] + rail[p] - gaps[p];
             rates[p] = rail_rate[p] - rates[p];
