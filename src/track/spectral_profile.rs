@@ -129,7 +129,9 @@ impl GridProfile {
     fn interval(&self, x: f64) -> (f64, [f64; 2], [f64; 2]) {
         let u = x * self.inv_dx - self.j0 as f64;
         let last = self.nodes.len() - 2;
-        let i = (u.floor().max(0.0) as usize).min(last);
+        // `u as usize` is ⌊u⌋ clamped at 0 (it truncates and saturates, NaN → 0), without
+        // the libm call `floor` is on the x86-64 baseline (1 % of a run).
+        let i = (u as usize).min(last);
         let t = (u - i as f64).clamp(0.0, 1.0);
         (t, self.nodes[i], self.nodes[i + 1])
     }
@@ -192,4 +194,18 @@ fn line_sum(
             c * re[jm] - s * im[jm]
         })
         .collect()
+}
+
+#[cfg(test)]
+mod index_tests {
+    /// The interval index `u as usize` is the ⌊u⌋ clamped at 0 it replaces.
+    #[test]
+    fn truncation_is_the_clamped_floor() {
+        let mut us = vec![0.0, -0.0, -0.5, -1.5, 0.5, 1.0, 1e300, -1e300, f64::NAN];
+        us.extend([f64::INFINITY, f64::NEG_INFINITY, 1.0 - f64::EPSILON / 2.0]);
+        us.extend((-500..3000).map(|k| k as f64 * 0.731 - 0.003 * (k % 5) as f64));
+        for u in us {
+            assert_eq!(u as usize, u.floor().max(0.0) as usize, "{u}");
+        }
+    }
 }

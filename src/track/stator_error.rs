@@ -56,10 +56,56 @@ impl StatorOffsets {
     /// Offset at `s` (0 outside the covered range), m.
     #[inline]
     pub fn at(&self, s: f64) -> f64 {
-        let m = (s * self.inv_pitch).floor() as i64 - self.first;
+        let m = floor_i64(s * self.inv_pitch) - self.first;
         if m < 0 {
             return 0.0;
         }
         self.offsets.get(m as usize).copied().unwrap_or(0.0)
+    }
+}
+
+/// ⌊x⌋ as an i64, exactly `x.floor() as i64` (saturating, NaN → 0), without the libm call
+/// `floor` is on the x86-64 baseline (the offset is read per pole and step).
+#[inline]
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor_i64;
+
+    #[test]
+    fn floor_without_libm_is_floor() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            -1.0 - f64::EPSILON,
+            1.0 - f64::EPSILON / 2.0,
+            2f64.powi(53) + 2.0,
+            -(2f64.powi(53)) - 2.0,
+            2f64.powi(63),
+            -(2f64.powi(63)),
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ];
+        xs.extend((-2000..2000).map(|k| k as f64 * 0.37 + 0.001 * (k % 7) as f64));
+        for x in xs {
+            assert_eq!(floor_i64(x), x.floor() as i64, "{x}");
+        }
     }
 }
