@@ -94,18 +94,6 @@ impl Compact {
         unsafe { _mm256_storeu_pd(out.as_mut_ptr(), _mm256_add_pd(s0, s1)) };
         out
     }
-
-    /// Row r by the path this machine uses.
-    #[inline]
-    fn row(&self, r: usize, w: &[[f64; 4]], fma: bool) -> [f64; 4] {
-        #[cfg(target_arch = "x86_64")]
-        if fma {
-            // SAFETY: `fma` is true only when the CPU has AVX2 and FMA.
-            return unsafe { self.row4_fma(r, w) };
-        }
-        let _ = fma;
-        self.row4(r, w)
-    }
 }
 
 /// Whether this CPU runs [`Compact::row4_fma`].
@@ -243,6 +231,56 @@ fn fused_rows(
     cf: &Coefficients,
     w: &[[f64; 4]],
     solved: Option<(&[f64], Option<&[f64]>)>,
+    cs: [&[f64]; 2],
+    first: usize,
+    ky: &mut [f64],
+    out: &mut [f64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if cf.fma {
+        // SAFETY: `fma` is true only when the CPU has AVX2 and FMA.
+        return unsafe { fused_rows_fma(m, cf, w, solved, cs, first, ky, out) };
+    }
+    fused_rows_by(|r| m.row4(r, w), cf, solved, cs, first, ky, out)
+}
+
+/// [`fused_rows`] compiled for AVX2 + FMA, so that [`Compact::row4_fma`] is inlined into
+/// the loop instead of called per row (the rest of the arithmetic has no FMA in it: the
+/// same values bit for bit).
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn fused_rows_fma(
+    m: &Compact,
+    cf: &Coefficients,
+    w: &[[f64; 4]],
+    solved: Option<(&[f64], Option<&[f64]>)>,
+    cs: [&[f64]; 2],
+    first: usize,
+    ky: &mut [f64],
+    out: &mut [f64],
+) {
+    // SAFETY: the caller guarantees AVX2 and FMA.
+    fused_rows_by(
+        |r| unsafe { m.row4_fma(r, w) },
+        cf,
+        solved,
+        cs,
+        first,
+        ky,
+        out,
+    )
+}
+
+/// The loop of [`fused_rows`] with M's row products given by `row`.
+#[inline(always)]
+fn fused_rows_by(
+    row: impl Fn(usize) -> [f64; 4],
+    cf: &Coefficients,
+    solved: Option<(&[f64], Option<&[f64]>)>,
     [csu, csy]: [&[f64]; 2],
     first: usize,
     ky: &mut [f64],
@@ -252,7 +290,7 @@ fn fused_rows(
     let [cu, cv, ca] = cf.m;
     for (j, (o, kyj)) in out.iter_mut().zip(ky.iter_mut()).enumerate() {
         let r = first + j;
-        let [mu, mv, ma, _] = m.row(r, w, cf.fma);
+        let [mu, mv, ma, _] = row(r);
         if let Some((b, db)) = solved {
             let br = b[r] + db.map_or(0.0, |d| d[r]);
             let ku = (br - cu * mu - cf.du * csu[r]) * cf.scale;
