@@ -199,12 +199,15 @@ impl History {
         } else {
             self.since_exact += 1;
         }
-        let m = &self.m;
-        let (csu, csy, w) = (&*csu, &*csy, &self.interleaved[..]);
-        let rows = |first: usize, ky: &mut [f64], out: &mut [f64]| {
-            fused_rows(m, &cf, w, solved, [csu, csy], first, ky, out)
+        let pass = RowPass {
+            m: &self.m,
+            cf: &cf,
+            w: &self.interleaved,
+            solved,
+            cs: [&*csu, &*csy],
         };
-        if m.idx.len() < 100_000 {
+        let rows = |first: usize, ky: &mut [f64], out: &mut [f64]| pass.rows(first, ky, out);
+        if self.m.idx.len() < 100_000 {
             rows(0, &mut self.ky, out);
             return;
         }
@@ -221,82 +224,65 @@ impl History {
 /// Rows per block of the shared-out history pass.
 const ROWS: usize = 512;
 
-/// Rows `first..first + out.len()` of r: M(x + αy) from one pass over each row of M
-/// (for u, v and a together), K y by the recursion when `solved` is given (else `ky` is
-/// already exact, for a weighted scheme with its factor β and the −ρ K u term in it), the
-/// dashpots from their precomputed products.
-#[allow(clippy::too_many_arguments)]
-fn fused_rows(
-    m: &Compact,
-    cf: &Coefficients,
-    w: &[[f64; 4]],
-    solved: Option<(&[f64], Option<&[f64]>)>,
-    cs: [&[f64]; 2],
-    first: usize,
-    ky: &mut [f64],
-    out: &mut [f64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if cf.fma {
-        // SAFETY: `fma` is true only when the CPU has AVX2 and FMA.
-        return unsafe { fused_rows_fma(m, cf, w, solved, cs, first, ky, out) };
-    }
-    fused_rows_by(|r| m.row4(r, w), cf, solved, cs, first, ky, out)
+/// What the row pass of one history reads: M, the coefficients, the interleaved
+/// (u, v, a) rows, the solved right-hand side for the recursion, and C_s u, C_s y.
+struct RowPass<'a> {
+    m: &'a Compact,
+    cf: &'a Coefficients,
+    w: &'a [[f64; 4]],
+    solved: Option<(&'a [f64], Option<&'a [f64]>)>,
+    cs: [&'a [f64]; 2],
 }
 
-/// [`fused_rows`] compiled for AVX2 + FMA, so that [`Compact::row4_fma`] is inlined into
-/// the loop instead of called per row (the rest of the arithmetic has no FMA in it: the
-/// same values bit for bit).
-///
-/// # Safety
-/// The CPU must support AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn fused_rows_fma(
-    m: &Compact,
-    cf: &Coefficients,
-    w: &[[f64; 4]],
-    solved: Option<(&[f64], Option<&[f64]>)>,
-    cs: [&[f64]; 2],
-    first: usize,
-    ky: &mut [f64],
-    out: &mut [f64],
-) {
-    // SAFETY: the caller guarantees AVX2 and FMA.
-    fused_rows_by(
-        |r| unsafe { m.row4_fma(r, w) },
-        cf,
-        solved,
-        cs,
-        first,
-        ky,
-        out,
-    )
-}
-
-/// The loop of [`fused_rows`] with M's row products given by `row`.
-#[inline(always)]
-fn fused_rows_by(
-    row: impl Fn(usize) -> [f64; 4],
-    cf: &Coefficients,
-    solved: Option<(&[f64], Option<&[f64]>)>,
-    [csu, csy]: [&[f64]; 2],
-    first: usize,
-    ky: &mut [f64],
-    out: &mut [f64],
-) {
-    // z = x + αy: average acceleration (a0 + αa1) u + (a2 + α) v + a.
-    let [cu, cv, ca] = cf.m;
-    for (j, (o, kyj)) in out.iter_mut().zip(ky.iter_mut()).enumerate() {
-        let r = first + j;
-        let [mu, mv, ma, _] = row(r);
-        if let Some((b, db)) = solved {
-            let br = b[r] + db.map_or(0.0, |d| d[r]);
-            let ku = (br - cu * mu - cf.du * csu[r]) * cf.scale;
-            *kyj = 2.0 * cf.du * ku - *kyj;
+impl RowPass<'_> {
+    /// Rows `first..first + out.len()` of r: M(x + αy) from one pass over each row of M
+    /// (for u, v and a together), K y by the recursion when `solved` is given (else `ky`
+    /// is already exact, for a weighted scheme with its factor β and the −ρ K u term in
+    /// it), the dashpots from their precomputed products.
+    fn rows(&self, first: usize, ky: &mut [f64], out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.cf.fma {
+            // SAFETY: `fma` is true only when the CPU has AVX2 and FMA.
+            return unsafe { self.rows_fma(first, ky, out) };
         }
-        *o = cu * mu + cv * mv + ca * ma + cf.k * *kyj + csy[r];
+        self.rows_by(|r| self.m.row4(r, self.w), first, ky, out)
+    }
+
+    /// [`Self::rows`] compiled for AVX2 + FMA, so that [`Compact::row4_fma`] is inlined
+    /// into the loop instead of called per row (the rest of the arithmetic has no FMA in
+    /// it: the same values bit for bit).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn rows_fma(&self, first: usize, ky: &mut [f64], out: &mut [f64]) {
+        // SAFETY: the caller guarantees AVX2 and FMA.
+        self.rows_by(|r| unsafe { self.m.row4_fma(r, self.w) }, first, ky, out)
+    }
+
+    /// The loop of [`Self::rows`] with M's row products given by `row`.
+    #[inline(always)]
+    fn rows_by(
+        &self,
+        row: impl Fn(usize) -> [f64; 4],
+        first: usize,
+        ky: &mut [f64],
+        out: &mut [f64],
+    ) {
+        let (cf, [csu, csy]) = (self.cf, self.cs);
+        // z = x + αy: average acceleration (a0 + αa1) u + (a2 + α) v + a.
+        let [cu, cv, ca] = cf.m;
+        for (j, (o, kyj)) in out.iter_mut().zip(ky.iter_mut()).enumerate() {
+            let r = first + j;
+            let [mu, mv, ma, _] = row(r);
+            if let Some((b, db)) = self.solved {
+                let br = b[r] + db.map_or(0.0, |d| d[r]);
+                let ku = (br - cu * mu - cf.du * csu[r]) * cf.scale;
+                *kyj = 2.0 * cf.du * ku - *kyj;
+            }
+            *o = cu * mu + cv * mv + ca * ma + cf.k * *kyj + csy[r];
+        }
     }
 }
 
