@@ -197,7 +197,7 @@ fn line_sum(
 }
 
 #[cfg(test)]
-mod index_tests {
+mod tests {
     /// The interval index `u as usize` is the ⌊u⌋ clamped at 0 it replaces.
     #[test]
     fn truncation_is_the_clamped_floor() {

@@ -58,16 +58,12 @@ static CAP: std::sync::OnceLock<SimdLevel> = std::sync::OnceLock::new();
 /// choose their own width and are not capped. Returns the level now in force: the first
 /// cap, or the detected level if a kernel already ran (the level cannot change mid-run).
 pub fn cap_simd(level: SimdLevel) -> SimdLevel {
-    simd_cap_or(level)
-}
-
-fn simd_cap_or(level: SimdLevel) -> SimdLevel {
     *CAP.get_or_init(|| SimdLevel::detected().min(level))
 }
 
 /// The level the kernels run at: the detected one, or lower if [`cap_simd`] asked.
 pub fn simd_level() -> SimdLevel {
-    simd_cap_or(SimdLevel::Avx512)
+    *CAP.get_or_init(SimdLevel::detected)
 }
 
 /// Whether the AVX2 + FMA kernels can run here.

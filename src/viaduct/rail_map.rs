@@ -142,10 +142,9 @@ impl Carrier {
         }
         (cy, cz)
     }
-}
 
-impl Carrier {
-    /// [`Carrier::coefficients`] as cubics in ξ (`[c0, c1, c2, c3]` per entry).
+    /// [`Carrier::coefficients`] as cubics in ξ (`[c0, c1, c2, c3]` per entry, the same
+    /// layout entry by entry).
     fn coefficient_polys(&self) -> ([[f64; 4]; 10], [[f64; 4]; 10]) {
         let ny = bending_shape_monomials(self.length, self.phi_y);
         let nz = bending_shape_monomials(self.length, self.phi_z);

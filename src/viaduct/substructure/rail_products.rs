@@ -16,6 +16,7 @@
 //! chosen at run time (the crate is built for the x86-64 baseline, SSE2 only).
 
 pub(crate) use super::aligned::{AlignedCols, AlignedVec};
+use crate::viaduct::kernels::{simd_level, SimdLevel};
 use nalgebra::DMatrix;
 
 /// A symmetric n × n matrix as its packed lower triangle, column by column (column j
@@ -43,24 +44,14 @@ fn packed_offset(n: usize, j: usize) -> usize {
     j * n - j * j.saturating_sub(1) / 2
 }
 
-/// The kernel level: 2 = AVX-512, 1 = AVX2 + FMA, 0 = baseline.
-fn simd() -> u8 {
-    use crate::viaduct::kernels::{simd_level, SimdLevel};
-    match simd_level() {
-        SimdLevel::Avx512 => 2,
-        SimdLevel::Avx2 => 1,
-        SimdLevel::Baseline => 0,
-    }
-}
-
-/// The kernel level to run: [`simd`], or in tests a lower level forced on this thread
-/// (so every level's kernels are checked on a CPU that has the widest).
-fn level() -> u8 {
+/// The kernel level to run: [`simd_level`], or in tests a lower level forced on this
+/// thread (so every level's kernels are checked on a CPU that has the widest).
+fn level() -> SimdLevel {
     #[cfg(test)]
     if let Some(l) = tests::FORCED.with(|c| c.get()) {
-        return l.min(simd());
+        return l.min(simd_level());
     }
-    simd()
+    simd_level()
 }
 
 /// Run the widest kernel this CPU has: `$wide` (AVX-512), `$avx` (AVX2 + FMA), else
@@ -69,11 +60,11 @@ macro_rules! dispatch {
     ($wide:path, $avx:path, $body:ident, $($arg:expr),*) => {{
         #[cfg(target_arch = "x86_64")]
         match level() {
-            // SAFETY: `level()` is at most what `simd()` found these features on this CPU; the callers checked
-            // the lengths the kernels rely on.
-            2 => return unsafe { $wide($($arg),*) },
-            1 => return unsafe { $avx($($arg),*) },
-            _ => {}
+            // SAFETY: `level()` is at most the level this CPU was found to have; the
+            // callers checked the lengths the kernels rely on.
+            SimdLevel::Avx512 => return unsafe { $wide($($arg),*) },
+            SimdLevel::Avx2 => return unsafe { $avx($($arg),*) },
+            SimdLevel::Baseline => {}
         }
         $body($($arg,)* |a, b, c| a * b + c)
     }};
@@ -479,7 +470,7 @@ macro_rules! sym_kernel {
 macro_rules! block_kernels {
     ($feature:literal, $w:literal, $vec:ty, $zero:ident, $widen:ident, $load:ident,
      $store:ident, $set1:ident, $fmadd:ident, $reduce:ident) => {
-        /// out[q k_x + c] = a_q · x_c (see [`super::dot_block`]): each (q, c) sum in eight
+        /// out[q k_x + c] = a_q · x_c (see [`super::dot_block`]): each (q, c) sum in `$w`
         /// lanes over the full chunks, reduced, then the tail, as a one-column pass would.
         ///
         /// # Safety
@@ -742,12 +733,14 @@ mod tests {
 
     thread_local! {
         /// The kernel level forced on this test thread (None: the CPU's widest).
-        pub(super) static FORCED: std::cell::Cell<Option<u8>> = const { std::cell::Cell::new(None) };
+        pub(super) static FORCED: std::cell::Cell<Option<SimdLevel>> =
+            const { std::cell::Cell::new(None) };
     }
 
     /// Run `check` at every kernel level this CPU has, the portable body included.
-    fn at_every_level(check: impl Fn(u8)) {
-        for l in 0..=simd() {
+    fn at_every_level(check: impl Fn(SimdLevel)) {
+        let all = [SimdLevel::Baseline, SimdLevel::Avx2, SimdLevel::Avx512];
+        for l in all.into_iter().filter(|&l| l <= simd_level()) {
             FORCED.with(|c| c.set(Some(l)));
             check(l);
         }
@@ -768,7 +761,7 @@ mod tests {
     }
 
     /// The packed products at kernel level `lvl` against dense products.
-    fn packed_products_at(lvl: u8) {
+    fn packed_products_at(lvl: SimdLevel) {
         // Sizes around the 8-wide chunks, k = 1 and k = 5 columns.
         for n in [1, 7, 8, 9, 33] {
             for k in [1, 5] {
@@ -784,7 +777,7 @@ mod tests {
                     let tol = 4.0 * n as f64 * 6e-8 * (1.0 + v.abs()) * 4.0;
                     assert!(
                         (f64::from(*u) - v).abs() <= tol,
-                        "f32 level {lvl} n {n}: {u} vs {v}"
+                        "f32 level {lvl:?} n {n}: {u} vs {v}"
                     );
                 }
                 // Single-precision entries in double-precision arithmetic: the exact
@@ -803,7 +796,7 @@ mod tests {
                 for ((u, b), v) in yw.iter().zip(&yb).zip(want.iter()) {
                     assert!(
                         (u - v).abs() <= 1e-13 * (1.0 + v.abs()),
-                        "wide level {lvl} n {n}: {u} vs {v}"
+                        "wide level {lvl:?} n {n}: {u} vs {v}"
                     );
                     assert!((b - v).abs() <= 1e-13 * (1.0 + v.abs()), "portable n {n}");
                 }
@@ -818,7 +811,7 @@ mod tests {
 
     /// The block dots and updates at kernel level `lvl` against dense products and the
     /// one-column passes.
-    fn block_products_at(lvl: u8) {
+    fn block_products_at(lvl: SimdLevel) {
         // n around the 8-wide chunks; blocks of 1..=4 columns; 1..=5 columns of x (the
         // dot kernel takes them three at a time).
         for n in [3, 8, 21] {
@@ -845,7 +838,7 @@ mod tests {
                             assert_eq!(
                                 got.to_bits(),
                                 one[c].to_bits(),
-                                "level {lvl} n {n} b {b} kx {kx}"
+                                "level {lvl:?} n {n} b {b} kx {kx}"
                             );
                             assert!((got - want).abs() <= 1e-13 * (1.0 + want.abs()));
                             assert!(
