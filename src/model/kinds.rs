@@ -791,10 +791,10 @@ const SOLVER_KEYS: &[KeySpec] = &[
         "tol",
         ONE,
         "",
-        Def::Num(1e-5),
+        Def::Num(1e-4),
         0.0,
         1.0,
-        "coupling tolerance, relative to the controller's nominal gap h0: iterate until gaps and rail motion under the poles change by less than tol × h0 (1e-5 × 10 mm = 0.1 µm; peaks change < 0.01 % against 1e-8)",
+        "coupling tolerance, relative to the controller's nominal gap h0: iterate until gaps and rail motion under the poles change by less than tol × h0 (1e-4 × 10 mm = 1 µm: the SML studies converge at the second viaduct solve of every step, and peaks change < 0.05 % against 1e-8, far less than halving dt changes the accelerations)",
     ),
     int(
         "max_iter",
