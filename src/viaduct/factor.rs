@@ -181,6 +181,28 @@ impl Factor {
         Ok(Self { n, form })
     }
 
+    /// The fill-reducing order of a block factor: position i of its solves is original
+    /// index `perm[i]` (`None` for faer's own form).
+    pub(crate) fn block_order(&self) -> Option<&[usize]> {
+        match &self.form {
+            Form::Blocks(f) => Some(&f.perm),
+            Form::Faer { .. } => None,
+        }
+    }
+
+    /// Solve in place on a right-hand side already in [`Factor::block_order`] (a caller
+    /// that gathers its right-hand side anyway permutes it on the way: one pass less
+    /// each way). Only for a block factor.
+    pub(crate) fn solve_ordered_in_place(&self, x: &mut [f64]) {
+        match &self.form {
+            Form::Blocks(f) => {
+                f.forward(x);
+                f.backward(x);
+            }
+            Form::Faer { .. } => unreachable!("only block factors have an order to solve in"),
+        }
+    }
+
     /// Solve A x = b in place (b → x).
     pub fn solve_in_place(&self, b: &mut [f64]) {
         self.solve_many_in_place(b, 1);

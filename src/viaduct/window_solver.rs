@@ -28,8 +28,12 @@ use std::sync::Arc;
 struct Window {
     key: (i64, i64),
     dofs: Vec<usize>,
-    /// (local, global) index pairs of the DOFs this window answers for.
+    /// (local, global) index pairs of the DOFs this window answers for. With a block
+    /// factor, "local" is the position in the factor's order and `gather` holds the
+    /// global DOF of every position, so that a solve gathers and scatters once (the
+    /// factor's own solve would permute a gathered copy in and out again).
     owned: Vec<(u32, u32)>,
+    gather: Option<Vec<u32>>,
     factor: Factor,
 }
 
@@ -186,16 +190,24 @@ fn build(
     let m = SparseColMat::try_new_from_triplets(n, n, &trip)
         .map_err(|_| ViaductError::InvalidStep("window matrix creation failed".into()))?;
     let factor = Factor::new(&m, "the effective stiffness of a viaduct window")?;
+    let mut position: Vec<u32> = (0..n as u32).collect();
+    let gather = factor.block_order().map(|perm| {
+        for (p, &k) in perm.iter().enumerate() {
+            position[k] = p as u32;
+        }
+        perm.iter().map(|&k| dofs[k] as u32).collect()
+    });
     let owned = dofs
         .iter()
         .enumerate()
         .filter(|&(_, &i)| s[i] >= a && s[i] < b)
-        .map(|(k, &i)| (k as u32, i as u32))
+        .map(|(k, &i)| (position[k], i as u32))
         .collect();
     Ok(Window {
         key,
         dofs,
         owned,
+        gather,
         factor,
     })
 }
@@ -276,8 +288,14 @@ impl<'a> Outputs<'a> {
 /// Solve on window `w` and write its DOFs.
 fn solve_into(w: &Window, b: &[f64], local: &mut Vec<f64>, out: &Outputs, f: &impl StateOf) {
     local.clear();
-    local.extend(w.dofs.iter().map(|&i| b[i]));
-    w.factor.solve_in_place(local);
+    if let Some(gather) = &w.gather {
+        // The same arithmetic in the factor's order.
+        local.extend(gather.iter().map(|&i| b[i as usize]));
+        w.factor.solve_ordered_in_place(local);
+    } else {
+        local.extend(w.dofs.iter().map(|&i| b[i]));
+        w.factor.solve_in_place(local);
+    }
     for &(k, i) in &w.owned {
         out.write(i as usize, f(i as usize, local[k as usize]));
     }
