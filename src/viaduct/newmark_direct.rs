@@ -47,8 +47,9 @@ impl State {
 struct Solved {
     /// Right-hand side of the first trial (history + its pole loads).
     b: Vec<f64>,
-    /// Loads and displacements of the first trial: the base of the corrections.
-    loads: Vec<RailLoad>,
+    /// Pole loads (fy, fz) and displacements of the first trial: the base of the
+    /// corrections.
+    loads: Vec<[f64; 2]>,
     u: Vec<f64>,
     /// Whether the current trial is a correction (its load change is in `df`).
     corrected: bool,
@@ -74,6 +75,8 @@ pub struct DirectNewmark {
     windows: Option<WindowSolver>,
     /// This step's trials (none yet: `None`).
     solved: Option<Solved>,
+    /// The last step's `solved`, kept for its buffers.
+    spare: Option<Solved>,
     /// Work vectors: the load change of a correction; the global solve's solution.
     df: Vec<f64>,
     du: Vec<f64>,
@@ -114,6 +117,7 @@ impl DirectNewmark {
             points: Vec::new(),
             windows,
             solved: None,
+            spare: None,
             df: vec![0.0; n],
             du: vec![0.0; n],
             previous: if nm.previous != 0.0 {
@@ -168,9 +172,27 @@ impl DirectNewmark {
 
     /// The first trial of a step: the full solve.
     fn first_trial(&mut self, loads: &[RailLoad]) {
-        let mut b = self.solved.take().map(|s| s.b).unwrap_or_default();
-        b.clear();
-        b.extend_from_slice(&self.history);
+        // A further full trial of this step (no windows: every trial is one) reads the
+        // history again.
+        let again = self.solved.is_some();
+        // The last step's buffers, reused (no allocation per step).
+        let (mut b, mut kept, mut first_u) = self
+            .solved
+            .take()
+            .or_else(|| self.spare.take())
+            .map(|s| (s.b, s.loads, s.u))
+            .unwrap_or_default();
+        let once = self.windows.is_some() && !again;
+        if once && self.previous.is_empty() && b.len() == self.history.len() {
+            // The only full trial of the step: the commit writes every row of the next
+            // history, and nothing reads this one after it becomes the right-hand side
+            // (a weighted scheme's F₀ does: copied then), so the buffers trade places
+            // instead of copying.
+            std::mem::swap(&mut b, &mut self.history);
+        } else {
+            b.clear();
+            b.extend_from_slice(&self.history);
+        }
         self.poles.add_loads(|p| [loads[p].fy, loads[p].fz], &mut b);
         let (nm, c, t) = (&self.nm, &self.committed, &mut self.trial);
         let state = |i: usize, u1: f64| {
@@ -189,16 +211,14 @@ impl DirectNewmark {
                 self.du = x;
             }
         }
-        let first_u = if self.windows.is_some() {
-            let mut u = self.solved.take().map(|s| s.u).unwrap_or_default();
-            u.clone_from(&self.trial.u);
-            u
-        } else {
-            Vec::new()
-        };
+        if self.windows.is_some() {
+            first_u.clone_from(&self.trial.u);
+        }
+        kept.clear();
+        kept.extend(loads.iter().map(|l| [l.fy, l.fz]));
         self.solved = Some(Solved {
             b,
-            loads: loads.to_vec(),
+            loads: kept,
             u: first_u,
             corrected: false,
         });
@@ -218,7 +238,7 @@ impl DirectNewmark {
         }
         let before = &solved.loads;
         self.poles.add_loads(
-            |p| [loads[p].fy - before[p].fy, loads[p].fz - before[p].fz],
+            |p| [loads[p].fy - before[p][0], loads[p].fz - before[p][1]],
             df,
         );
         solved.corrected = true;
@@ -268,7 +288,7 @@ impl Stepper for DirectNewmark {
         if !self.poles.matches(at()) && !self.ahead.take_if_built_for(&mut self.poles, at()) {
             let su = self.static_u.as_deref();
             self.points.clear();
-            self.points.extend(loads.iter().map(|l| (l.side, l.s)));
+            self.points.extend(at());
             self.poles.rebuild(&self.viaduct, su, &self.points);
         }
         let same_step = self
@@ -291,7 +311,7 @@ impl Stepper for DirectNewmark {
         self.time += self.nm.h;
         self.keep_loads();
         self.form_history();
-        self.solved = None;
+        self.spare = self.solved.take();
     }
 
     fn set_static(&mut self, loads: &[RailLoad]) -> Result<(), ViaductError> {
