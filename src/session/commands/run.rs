@@ -164,10 +164,7 @@ fn build_run_or_check(
     let solver_keys = solver.unwrap_or(&unset_solver);
     let sget = |k: &str| solver_keys.value(k);
     let sf = |k: &str| build::key_num(solver_keys, k);
-    let coupling = match sget("coupling")
-        .and_then(|v| v.as_word().map(str::to_string))
-        .as_deref()
-    {
+    let coupling = match solver_keys.word("coupling").as_deref() {
         Some("rigid") => Coupling::Rigid,
         Some("moving-force") => Coupling::MovingForce,
         _ => Coupling::Flexible,
@@ -248,10 +245,7 @@ fn build_run_or_check(
         max_iterations: sf("max_iter") as usize,
         coupling,
         record_every: record as usize,
-        step_ahead: sget("ahead")
-            .and_then(|v| v.as_word().map(str::to_string))
-            .as_deref()
-            != Some("off"),
+        step_ahead: solver_keys.word("ahead").as_deref() != Some("off"),
         ..SimOptions::default()
     };
     let viaduct = match viaduct_obj {
