@@ -1,14 +1,19 @@
-//! The history part of the Newmark right-hand side, with one pass over M per step.
+//! The history part of the Newmark right-hand side, with one scalar pass over M per step.
 //!
-//! Average acceleration: r = M(a0 u + a2 v + a) + C(a1 u + v), and C = αM + βK + C_s (Rayleigh damping plus the
-//! bearing dashpots), so r = M(x + αy) + βKy + C_s y with x = a0 u + a2 v + a, y = a1 u + v.
-//! K needs no product: the step's last trial solved K_eff u = b, and
-//! K_eff = (1 + a1β)K + (a0 + a1α)M + a1 C_s, so K u = (b − (a0 + a1α)Mu − a1 C_s u)/(1 + a1β);
-//! K y then follows from Ky' = 2a1 Ku' − Ky (because v' = a1(u' − u) − v). One pass over
-//! M's indices and values, for Mz and Mu together, replaces the pass over M's and C's: half
-//! the memory traffic of the step's largest product. The recursion carries rounding
-//! without growth (its factor is −1), enters r scaled by βa1 ≈ 0.1, and is reset by an
-//! exact K product every [`EXACT_EVERY`] steps.
+//! Average acceleration: r = M x + C y with x = a0 u + a2 v + a, y = a1 u + v, and
+//! C = αM + βK + C_s (Rayleigh damping plus the bearing dashpots), so
+//! r = M(x + αy) + βKy + C_s y. K needs no product: with E = K_eff y and
+//! K_eff = (1 + a1β)K + (a0 + a1α)M + a1 C_s, βK y = c (E − (a0 + a1α)M y − a1 C_s y) with
+//! c = β/(1 + a1β), so
+//!
+//!   r = M w + c E + (1 − c a1) C_s y,   w = x + (α − c(a0 + a1α)) y,
+//!
+//! and E follows from the step's last solve K_eff u' = b': y' = 2a1 u' − y (because
+//! v' = a1(u' − u) − v), so E' = 2a1 b' − E. One pass over M's indices and values, for the
+//! single vector w, is the step's only sparse product: a quarter of the gathered bytes of
+//! the former (u, v, a) pass, whose K u recursion needed M u as well. The recursion carries
+//! rounding without growth (its factor is −1) and is reset by an exact K_eff y every
+//! [`EXACT_EVERY`] steps.
 //!
 //! The weighted schemes (HHT-α, generalised-α) have r = M(m_u u + m_v v + m_a a) +
 //! C(d_u u + d_v v + d_a a) − ρ K u (ρ = α_f/(1−α_f)); their velocity recursion has no
@@ -17,7 +22,7 @@
 use super::sparse::SymCsc;
 use crate::integrator::Step;
 
-/// Steps between exact K y products.
+/// Steps between exact K_eff y products.
 pub const EXACT_EVERY: usize = 500;
 
 /// Symmetric matrix in compressed rows with 32-bit indices (rows = columns).
@@ -30,73 +35,70 @@ struct Compact {
 
 impl Compact {
     fn new(a: &SymCsc) -> Self {
-        Self {
+        let c = Self {
             ptr: a.col_ptr.iter().map(|&p| p as u32).collect(),
             idx: a.rows.iter().map(|&r| r as u32).collect(),
             val: a.vals.clone(),
-        }
-    }
-
-    /// Row r of A applied to the interleaved (u, v, a, 0) of every DOF: one load of each
-    /// column's four values and a four-lane multiply-add per entry (the even and odd
-    /// entries summed apart, halving the chain of dependent additions).
-    #[inline]
-    fn row4(&self, r: usize, w: &[[f64; 4]]) -> [f64; 4] {
-        let (a, b) = (self.ptr[r] as usize, self.ptr[r + 1] as usize);
-        let (idx, val) = (&self.idx[a..b], &self.val[a..b]);
-        let mut s = [[0.0; 4]; 2];
-        for (ip, mp) in idx.chunks_exact(2).zip(val.chunks_exact(2)) {
-            for k in 0..2 {
-                let (x, m) = (&w[ip[k] as usize], mp[k]);
-                for l in 0..4 {
-                    s[k][l] += m * x[l];
-                }
-            }
-        }
-        if idx.len() % 2 == 1 {
-            let (x, m) = (&w[idx[idx.len() - 1] as usize], val[val.len() - 1]);
-            for l in 0..4 {
-                s[0][l] += m * x[l];
-            }
-        }
-        std::array::from_fn(|l| s[0][l] + s[1][l])
-    }
-
-    /// [`Compact::row4`] with AVX2 fused multiply-adds (one 4-lane load and FMA per
-    /// entry). Its rounding differs from the portable path's, so a machine uses one path
-    /// throughout (chosen once, in [`History::new`]).
-    ///
-    /// # Safety
-    /// The CPU must support AVX2 and FMA.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn row4_fma(&self, r: usize, w: &[[f64; 4]]) -> [f64; 4] {
-        use std::arch::x86_64::*;
-        let (a, b) = (self.ptr[r] as usize, self.ptr[r + 1] as usize);
-        let (idx, val) = (&self.idx[a..b], &self.val[a..b]);
-        let mut s0 = _mm256_setzero_pd();
-        let mut s1 = _mm256_setzero_pd();
-        let load = |i: u32| {
-            let x = &w[i as usize];
-            // SAFETY: `x` is four contiguous f64.
-            unsafe { _mm256_loadu_pd(x.as_ptr()) }
         };
-        for (ip, mp) in idx.chunks_exact(2).zip(val.chunks_exact(2)) {
-            s0 = _mm256_fmadd_pd(_mm256_set1_pd(mp[0]), load(ip[0]), s0);
-            s1 = _mm256_fmadd_pd(_mm256_set1_pd(mp[1]), load(ip[1]), s1);
+        // What `row` relies on to read without bounds checks.
+        assert!(
+            c.ptr.len() == a.n + 1
+                && c.ptr.windows(2).all(|w| w[0] <= w[1])
+                && c.ptr[a.n] as usize == c.idx.len()
+                && c.idx.len() == c.val.len()
+                && c.idx.iter().all(|&i| (i as usize) < a.n),
+            "a well-formed compressed matrix"
+        );
+        c
+    }
+
+    /// Row r of A applied to x (the even and odd entries summed apart, halving the chain
+    /// of dependent additions). `x` holds one entry per row.
+    #[inline(always)]
+    fn row<const FMA: bool>(&self, r: usize, x: &[f64]) -> f64 {
+        assert!(r + 1 < self.ptr.len() && x.len() + 1 == self.ptr.len());
+        // SAFETY: r + 1 < ptr.len() (checked), ptr is non-decreasing and ends at the
+        // length of idx and val, and every index is below the row count = x.len()
+        // (checked at construction): every read below is in bounds. Rows have about
+        // eight entries, so the checks would cost as much as the arithmetic.
+        unsafe {
+            let a = *self.ptr.get_unchecked(r) as usize;
+            let b = *self.ptr.get_unchecked(r + 1) as usize;
+            let at = |k: usize| {
+                let i = *self.idx.get_unchecked(k) as usize;
+                (*self.val.get_unchecked(k), *x.get_unchecked(i))
+            };
+            let mut s = [0.0; 2];
+            let mut k = a;
+            while k + 1 < b {
+                let (m0, x0) = at(k);
+                let (m1, x1) = at(k + 1);
+                s[0] = madd::<FMA>(s[0], m0, x0);
+                s[1] = madd::<FMA>(s[1], m1, x1);
+                k += 2;
+            }
+            if k < b {
+                let (m0, x0) = at(k);
+                s[0] = madd::<FMA>(s[0], m0, x0);
+            }
+            s[0] + s[1]
         }
-        if idx.len() % 2 == 1 {
-            let k = idx.len() - 1;
-            s0 = _mm256_fmadd_pd(_mm256_set1_pd(val[k]), load(idx[k]), s0);
-        }
-        let mut out = [0.0; 4];
-        // SAFETY: `out` holds four f64.
-        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), _mm256_add_pd(s0, s1)) };
-        out
     }
 }
 
-/// Whether this CPU runs [`Compact::row4_fma`].
+/// s + m x, fused when `FMA` (one instruction only inside a caller compiled with the FMA
+/// target feature; the portable path keeps the separate rounding).
+#[inline(always)]
+fn madd<const FMA: bool>(s: f64, m: f64, x: f64) -> f64 {
+    if FMA {
+        m.mul_add(x, s)
+    } else {
+        s + m * x
+    }
+}
+
+/// Whether this CPU runs the FMA row pass (its rounding differs from the portable
+/// path's, so a machine uses one path throughout, chosen once in [`History::new`]).
 fn has_fma() -> bool {
     super::kernels::simd_available()
 }
@@ -109,24 +111,22 @@ pub struct History {
     cs: Vec<(u32, u32, f64)>,
     alpha: f64,
     beta: f64,
-    /// K y of the committed state.
-    ky: Vec<f64>,
+    /// Average acceleration: E = K_eff y of the committed state. Weighted schemes:
+    /// K(β y − ρ u), exact each step.
+    e: Vec<f64>,
     since_exact: usize,
-    /// C_s u and C_s y (zero off the dashpot rows), and y for the exact product.
+    /// C_s y (zero off the dashpot rows), y for an exact product, and w.
     work: [Vec<f64>; 3],
-    /// (u, v, a, 0) of every DOF, for the one-load-per-entry product.
-    interleaved: Vec<[f64; 4]>,
     fma: bool,
 }
 
 /// The per-row constants of the fused pass.
 struct Coefficients {
-    /// M's factors on u, v, a (with the Rayleigh α folded in) and the factor on `ky`.
-    m: [f64; 3],
-    k: f64,
-    /// d_u and 1/(1 + d_u β), for K u from the solved right-hand side (the recursion).
-    du: f64,
-    scale: f64,
+    /// c = β/(1 + a1β) on E and 1 − c a1 on C_s y (weighted schemes: 1 and 1).
+    e: f64,
+    cs: f64,
+    /// 2 a1, for E' = 2 a1 b' − E.
+    twice_du: f64,
     fma: bool,
 }
 
@@ -143,17 +143,16 @@ impl History {
             cs,
             alpha,
             beta,
-            ky: vec![0.0; n],
+            e: vec![0.0; n],
             since_exact: 0,
             work: std::array::from_fn(|_| vec![0.0; n]),
-            interleaved: vec![[0.0; 4]; n],
             fma: has_fma(),
         }
     }
 
     /// r into `out` from the committed (u, v, a). `solved` is the right-hand side b of the
     /// trial that produced u (its two parts: the first trial's and a later load change),
-    /// `None` when unknown (start, static state): then K y is a product with `k`.
+    /// `None` when unknown (start, static state): then E is an exact product.
     pub(crate) fn form(
         &mut self,
         nm: &Step,
@@ -163,24 +162,30 @@ impl History {
         out: &mut [f64],
     ) {
         let [u, v, a] = state;
-        let [csu, csy, y] = &mut self.work;
-        let blocks = self.interleaved.chunks_mut(ROWS).enumerate();
-        crate::two_way::each(blocks, |(k, w)| {
-            for (j, x) in w.iter_mut().enumerate() {
-                let i = k * ROWS + j;
-                *x = [u[i], v[i], a[i], 0.0];
-            }
-        });
-        dashpots(&self.cs, |c| u[c], csu);
+        let [csy, y, w] = &mut self.work;
         dashpots(&self.cs, |c| nm.damping_history(u[c], v[c], a[c]), csy);
         let (alpha, beta) = (self.alpha, self.beta);
         let ([mu, mv, ma], [du, dv, da]) = (nm.mass, nm.damping);
         let recursion = nm.trapezoidal;
+        // M's factors on u, v, a in w: x + αy, less c(a0 + a1α) y for the recursion.
+        let c = if recursion {
+            beta / (1.0 + du * beta)
+        } else {
+            0.0
+        };
+        let on_y = alpha - c * (mu + alpha * du);
+        let cw = [mu + on_y * du, mv + on_y * dv, ma + on_y * da];
+        let blocks = w.chunks_mut(ROWS).enumerate();
+        crate::two_way::each(blocks, |(k, w)| {
+            for (j, x) in w.iter_mut().enumerate() {
+                let i = k * ROWS + j;
+                *x = cw[0] * u[i] + cw[1] * v[i] + cw[2] * a[i];
+            }
+        });
         let cf = Coefficients {
-            m: [mu + alpha * du, mv + alpha * dv, ma + alpha * da],
-            k: if recursion { beta } else { 1.0 },
-            du,
-            scale: 1.0 / (1.0 + du * beta),
+            e: if recursion { c } else { 1.0 },
+            cs: if recursion { 1.0 - c * du } else { 1.0 },
+            twice_du: 2.0 * du,
             fma: self.fma,
         };
         let solved = solved.filter(|_| recursion && self.since_exact < EXACT_EVERY);
@@ -189,99 +194,102 @@ impl History {
             y.iter_mut().enumerate().for_each(|(i, y)| {
                 *y = beta * nm.damping_history(u[i], v[i], a[i]) - rho * u[i];
             });
-            k.mul_vec(y, &mut self.ky);
+            k.mul_vec(y, &mut self.e);
         } else if solved.is_none() {
-            y.iter_mut()
-                .enumerate()
-                .for_each(|(i, y)| *y = nm.damping_history(u[i], v[i], a[i]));
-            k.mul_vec(y, &mut self.ky);
+            self.exact_e(nm, u, v, a, k);
             self.since_exact = 0;
         } else {
             self.since_exact += 1;
         }
+        let [csy, _, w] = &self.work;
         let pass = RowPass {
             m: &self.m,
             cf: &cf,
-            w: &self.interleaved,
+            w,
             solved,
-            cs: [&*csu, &*csy],
+            csy,
         };
-        let rows = |first: usize, ky: &mut [f64], out: &mut [f64]| pass.rows(first, ky, out);
+        let rows = |first: usize, e: &mut [f64], out: &mut [f64]| pass.rows(first, e, out);
         if self.m.idx.len() < 100_000 {
-            rows(0, &mut self.ky, out);
+            rows(0, &mut self.e, out);
             return;
         }
         // Blocks of rows shared out as each thread finishes one.
         let blocks = self
-            .ky
+            .e
             .chunks_mut(ROWS)
             .zip(out.chunks_mut(ROWS))
             .enumerate();
-        crate::two_way::each(blocks, |(k, (ky, out))| rows(k * ROWS, ky, out));
+        crate::two_way::each(blocks, |(k, (e, out))| rows(k * ROWS, e, out));
+    }
+
+    /// E = K_eff y = (1 + a1β) K y + (a0 + a1α) M y + a1 C_s y, exactly, for the committed
+    /// state.
+    fn exact_e(&mut self, nm: &Step, u: &[f64], v: &[f64], a: &[f64], k: &SymCsc) {
+        let [csy, y, _] = &mut self.work;
+        y.iter_mut()
+            .enumerate()
+            .for_each(|(i, y)| *y = nm.damping_history(u[i], v[i], a[i]));
+        k.mul_vec(y, &mut self.e);
+        let du = nm.damping[0];
+        let (ck, cm) = (1.0 + du * self.beta, nm.mass[0] + du * self.alpha);
+        for (r, e) in self.e.iter_mut().enumerate() {
+            *e = ck * *e + cm * self.m.row::<false>(r, y) + du * csy[r];
+        }
     }
 }
 
 /// Rows per block of the shared-out history pass.
 const ROWS: usize = 512;
 
-/// What the row pass of one history reads: M, the coefficients, the interleaved
-/// (u, v, a) rows, the solved right-hand side for the recursion, and C_s u, C_s y.
+/// What the row pass of one history reads: M, the coefficients, w, the solved
+/// right-hand side for the recursion, and C_s y.
 struct RowPass<'a> {
     m: &'a Compact,
     cf: &'a Coefficients,
-    w: &'a [[f64; 4]],
+    w: &'a [f64],
     solved: Option<(&'a [f64], Option<&'a [f64]>)>,
-    cs: [&'a [f64]; 2],
+    csy: &'a [f64],
 }
 
 impl RowPass<'_> {
-    /// Rows `first..first + out.len()` of r: M(x + αy) from one pass over each row of M
-    /// (for u, v and a together), K y by the recursion when `solved` is given (else `ky`
-    /// is already exact, for a weighted scheme with its factor β and the −ρ K u term in
-    /// it), the dashpots from their precomputed products.
-    fn rows(&self, first: usize, ky: &mut [f64], out: &mut [f64]) {
+    /// Rows `first..first + out.len()` of r: M w from one pass over each row of M, E by
+    /// the recursion when `solved` is given (else `e` is already exact: E, or for a
+    /// weighted scheme K(βy − ρu)), the dashpots from their precomputed product.
+    fn rows(&self, first: usize, e: &mut [f64], out: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         if self.cf.fma {
             // SAFETY: `fma` is true only when the CPU has AVX2 and FMA.
-            return unsafe { self.rows_fma(first, ky, out) };
+            return unsafe { self.rows_fma(first, e, out) };
         }
-        self.rows_by(|r| self.m.row4(r, self.w), first, ky, out)
+        self.rows_by::<false>(first, e, out)
     }
 
-    /// [`Self::rows`] compiled for AVX2 + FMA, so that [`Compact::row4_fma`] is inlined
-    /// into the loop instead of called per row (the rest of the arithmetic has no FMA in
-    /// it: the same values bit for bit).
+    /// [`Self::rows`] compiled for AVX2 + FMA, so that M's row products fuse their
+    /// multiply-adds (the rest of the arithmetic has no FMA in it).
     ///
     /// # Safety
     /// The CPU must support AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn rows_fma(&self, first: usize, ky: &mut [f64], out: &mut [f64]) {
-        // SAFETY: the caller guarantees AVX2 and FMA.
-        self.rows_by(|r| unsafe { self.m.row4_fma(r, self.w) }, first, ky, out)
+    unsafe fn rows_fma(&self, first: usize, e: &mut [f64], out: &mut [f64]) {
+        self.rows_by::<true>(first, e, out)
     }
 
-    /// The loop of [`Self::rows`] with M's row products given by `row`.
+    /// The loop of [`Self::rows`].
     #[inline(always)]
-    fn rows_by(
-        &self,
-        row: impl Fn(usize) -> [f64; 4],
-        first: usize,
-        ky: &mut [f64],
-        out: &mut [f64],
-    ) {
-        let (cf, [csu, csy]) = (self.cf, self.cs);
-        // z = x + αy: average acceleration (a0 + αa1) u + (a2 + α) v + a.
-        let [cu, cv, ca] = cf.m;
-        for (j, (o, kyj)) in out.iter_mut().zip(ky.iter_mut()).enumerate() {
-            let r = first + j;
-            let [mu, mv, ma, _] = row(r);
-            if let Some((b, db)) = self.solved {
-                let br = b[r] + db.map_or(0.0, |d| d[r]);
-                let ku = (br - cu * mu - cf.du * csu[r]) * cf.scale;
-                *kyj = 2.0 * cf.du * ku - *kyj;
+    fn rows_by<const FMA: bool>(&self, first: usize, e: &mut [f64], out: &mut [f64]) {
+        let (cf, n) = (self.cf, out.len());
+        let range = first..first + n;
+        let csy = &self.csy[range.clone()];
+        let b = self.solved.map(|(b, db)| (&b[range.clone()], db.map(|d| &d[range.clone()])));
+        for (j, ((o, ej), cs)) in out.iter_mut().zip(e.iter_mut()).zip(csy).enumerate() {
+            let mw = self.m.row::<FMA>(first + j, self.w);
+            if let Some((b, db)) = b {
+                let br = b[j] + db.map_or(0.0, |d| d[j]);
+                *ej = cf.twice_du * br - *ej;
             }
-            *o = cu * mu + cv * mv + ca * ma + cf.k * *kyj + csy[r];
+            *o = mw + cf.e * *ej + cf.cs * cs;
         }
     }
 }
