@@ -262,7 +262,29 @@ impl Blocks {
             f.push_node(j, &cols);
             j += cols.len();
         }
+        f.check();
         f
+    }
+
+    /// What the unchecked kernels rely on: the nodes tile the columns in order, their
+    /// values and row indices are in range, and every row below a node lies below its
+    /// columns (so the node's own entries and the rows it updates never alias).
+    fn check(&self) {
+        let n = self.perm.len();
+        let mut next = 0;
+        for nd in &self.nodes {
+            assert!(
+                nd.col == next
+                    && nd.val_start + nd.k * nd.k + nd.r * nd.k <= self.vals.len()
+                    && nd.row_start + nd.r <= self.rows.len()
+                    && self.rows[nd.row_start..nd.row_start + nd.r]
+                        .iter()
+                        .all(|&r| (r as usize) >= nd.col + nd.k && (r as usize) < n),
+                "a well-formed block factor"
+            );
+            next += nd.k;
+        }
+        assert_eq!(next, n, "the nodes cover every column");
     }
 
     /// Store columns `col..col + cols.len()` as one node.
@@ -310,10 +332,13 @@ impl Blocks {
 
     /// L y = b in place.
     fn forward(&self, x: &mut [f64]) {
+        assert_eq!(x.len(), self.perm.len(), "one entry per column");
         for nd in &self.nodes {
             match nd.k {
-                1 => self.forward_node_small::<1>(nd, x),
-                2 => self.forward_node_small::<2>(nd, x),
+                // SAFETY: x has one entry per column (checked) and the nodes passed
+                // `check` at construction.
+                1 => unsafe { self.forward_1(nd, x) },
+                2 => unsafe { self.forward_2(nd, x) },
                 3 => self.forward_node_small::<3>(nd, x),
                 6 => self.forward_node::<6>(nd, x),
                 12 => self.forward_node::<12>(nd, x),
@@ -324,15 +349,99 @@ impl Blocks {
 
     /// Lᵀ x = y in place.
     fn backward(&self, x: &mut [f64]) {
+        assert_eq!(x.len(), self.perm.len(), "one entry per column");
         for nd in self.nodes.iter().rev() {
             match nd.k {
-                1 => self.backward_node_small::<1>(nd, x),
-                2 => self.backward_node_small::<2>(nd, x),
+                // SAFETY: as in `forward`.
+                1 => unsafe { self.backward_1(nd, x) },
+                2 => unsafe { self.backward_2(nd, x) },
                 3 => self.backward_node_small::<3>(nd, x),
                 6 => self.backward_node::<6>(nd, x),
                 12 => self.backward_node::<12>(nd, x),
                 _ => self.backward_node_any(nd, x),
             }
+        }
+    }
+
+    // The one- and two-column nodes (nearly all of a beam factor's: AMD leaves the
+    // columns of a frame node with different patterns) without bounds checks, slices or
+    // dispatch: with two to five rows below a node, those cost several times the
+    // arithmetic. The operations and their order are those of
+    // [`Self::forward_node_small`] and [`Self::backward_node_small`] (whose sums start at
+    // −0.0, which leaves the first term unchanged): the same values bit for bit.
+
+    /// # Safety
+    /// `nd` is a node of `self`, which passed [`Self::check`], and `x.len()` is the
+    /// factor's size.
+    #[inline(always)]
+    unsafe fn forward_1(&self, nd: &Node, x: &mut [f64]) {
+        unsafe {
+            let v = self.vals.as_ptr().add(nd.val_start);
+            let rows = self.rows.as_ptr().add(nd.row_start);
+            let xp = x.as_mut_ptr();
+            let y = *v * *xp.add(nd.col);
+            *xp.add(nd.col) = y;
+            for i in 0..nd.r {
+                *xp.add(*rows.add(i) as usize) -= *v.add(1 + i) * y;
+            }
+        }
+    }
+
+    /// # Safety
+    /// As for [`Self::forward_1`].
+    #[inline(always)]
+    unsafe fn forward_2(&self, nd: &Node, x: &mut [f64]) {
+        unsafe {
+            let v = self.vals.as_ptr().add(nd.val_start);
+            let rows = self.rows.as_ptr().add(nd.row_start);
+            let xp = x.as_mut_ptr();
+            let (b0, b1) = (*xp.add(nd.col), *xp.add(nd.col + 1));
+            // The inverse triangle column-major: [t00, t10, 0, t11].
+            let y1 = *v.add(1) * b0 + *v.add(3) * b1;
+            let y0 = *v * b0;
+            *xp.add(nd.col) = y0;
+            *xp.add(nd.col + 1) = y1;
+            let l = v.add(4);
+            for i in 0..nd.r {
+                let d = *l.add(2 * i) * y0 + *l.add(2 * i + 1) * y1;
+                *xp.add(*rows.add(i) as usize) -= d;
+            }
+        }
+    }
+
+    /// # Safety
+    /// As for [`Self::forward_1`].
+    #[inline(always)]
+    unsafe fn backward_1(&self, nd: &Node, x: &mut [f64]) {
+        unsafe {
+            let v = self.vals.as_ptr().add(nd.val_start);
+            let rows = self.rows.as_ptr().add(nd.row_start);
+            let xp = x.as_mut_ptr();
+            let mut a = *xp.add(nd.col);
+            for i in 0..nd.r {
+                a -= *v.add(1 + i) * *xp.add(*rows.add(i) as usize);
+            }
+            *xp.add(nd.col) = *v * a;
+        }
+    }
+
+    /// # Safety
+    /// As for [`Self::forward_1`].
+    #[inline(always)]
+    unsafe fn backward_2(&self, nd: &Node, x: &mut [f64]) {
+        unsafe {
+            let v = self.vals.as_ptr().add(nd.val_start);
+            let rows = self.rows.as_ptr().add(nd.row_start);
+            let xp = x.as_mut_ptr();
+            let (mut a0, mut a1) = (*xp.add(nd.col), *xp.add(nd.col + 1));
+            let l = v.add(4);
+            for i in 0..nd.r {
+                let t = *xp.add(*rows.add(i) as usize);
+                a0 -= *l.add(2 * i) * t;
+                a1 -= *l.add(2 * i + 1) * t;
+            }
+            *xp.add(nd.col) = *v * a0 + *v.add(1) * a1;
+            *xp.add(nd.col + 1) = *v.add(3) * a1;
         }
     }
 
@@ -586,6 +695,8 @@ mod tests {
     /// same operations in the same order), node by node, forward and backward.
     #[test]
     fn narrow_node_kernels_match_the_general_loops_bitwise() {
+        // The general loops, the fixed-width ones and the unchecked ones the solves run
+        // (widths 1 and 2) give the same bits.
         let n = 400;
         let (a, _) = spd(n);
         let Form::Blocks(f) = Factor::new(&a, "test").unwrap().form else {
@@ -603,6 +714,15 @@ mod tests {
             }
             f.forward_node_any(nd, &mut q);
             assert!(p.iter().zip(&q).all(|(u, v)| u.to_bits() == v.to_bits()));
+            // The unchecked one- and two-column kernels the solves run.
+            let mut r = x0.clone();
+            match nd.k {
+                // SAFETY: `nd` is a node of `f` (checked at construction), r has n entries.
+                1 => unsafe { f.forward_1(nd, &mut r) },
+                2 => unsafe { f.forward_2(nd, &mut r) },
+                _ => f.forward_node_small::<3>(nd, &mut r),
+            }
+            assert!(r.iter().zip(&q).all(|(u, v)| u.to_bits() == v.to_bits()));
             match nd.k {
                 1 => f.backward_node_small::<1>(nd, &mut p),
                 2 => f.backward_node_small::<2>(nd, &mut p),
@@ -610,6 +730,13 @@ mod tests {
             }
             f.backward_node_any(nd, &mut q);
             assert!(p.iter().zip(&q).all(|(u, v)| u.to_bits() == v.to_bits()));
+            match nd.k {
+                // SAFETY: as above.
+                1 => unsafe { f.backward_1(nd, &mut r) },
+                2 => unsafe { f.backward_2(nd, &mut r) },
+                _ => f.backward_node_small::<3>(nd, &mut r),
+            }
+            assert!(r.iter().zip(&q).all(|(u, v)| u.to_bits() == v.to_bits()));
         }
         assert!(seen[1] > 0 && seen[2] > 0, "node widths seen: {seen:?}");
     }

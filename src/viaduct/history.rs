@@ -282,7 +282,9 @@ impl RowPass<'_> {
         let (cf, n) = (self.cf, out.len());
         let range = first..first + n;
         let csy = &self.csy[range.clone()];
-        let b = self.solved.map(|(b, db)| (&b[range.clone()], db.map(|d| &d[range.clone()])));
+        let b = self
+            .solved
+            .map(|(b, db)| (&b[range.clone()], db.map(|d| &d[range.clone()])));
         for (j, ((o, ej), cs)) in out.iter_mut().zip(e.iter_mut()).zip(csy).enumerate() {
             let mw = self.m.row::<FMA>(first + j, self.w);
             if let Some((b, db)) = b {
