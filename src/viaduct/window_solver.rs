@@ -12,6 +12,13 @@
 //! Two uses, both on two threads: the full solve as two overlapping halves, and the
 //! coupling corrections, whose loads lie under the train, on a window around the train.
 //! Each window's arithmetic is fixed, so the result does not depend on the thread count.
+//!
+//! A correction's right-hand side is zero outside the stretch under the train, so its
+//! solution is at rounding level a margin beyond either end: the pair of windows answers
+//! for the train's stretch plus one margin each way, and each window of the pair needs a
+//! margin only on its inner side (toward the other one). The outer edge already lies a
+//! margin from every load, where the solution it truncates is itself rounding; a second
+//! margin there would add a sixth of a 17-span correction's work for nothing.
 
 use super::error::ViaductError;
 use super::factor::Factor;
@@ -26,7 +33,7 @@ use std::sync::Arc;
 /// and which of them it answers for (the stretch it was cut for, without the margin).
 #[derive(Debug)]
 struct Window {
-    key: (i64, i64),
+    key: (i64, i64, Margins),
     dofs: Vec<usize>,
     /// (local, global) index pairs of the DOFs this window answers for. With a block
     /// factor, "local" is the position in the factor's order and `gather` holds the
@@ -35,6 +42,15 @@ struct Window {
     owned: Vec<(u32, u32)>,
     gather: Option<Vec<u32>>,
     factor: Factor,
+}
+
+/// The sides of a window that carry the margin beyond the stretch it answers for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Margins {
+    Both,
+    /// Only above (the lower window of a correction pair) or only below (the upper one).
+    Above,
+    Below,
 }
 
 /// Windowed solver of one K_eff.
@@ -77,7 +93,7 @@ impl WindowSolver {
         let keff = Arc::new(keff);
         let mid = balanced_split(&keff, &s);
         let grid = (0.5 * margin).max(1.0);
-        let half = |a: f64, b: f64| build(&keff, &s, (a, b), margin, (0, 0));
+        let half = |a: f64, b: f64| build(&keff, &s, (a, b), margin, (0, 0, Margins::Both));
         let halves = [
             Arc::new(half(f64::NEG_INFINITY, mid)?),
             Arc::new(half(mid, f64::INFINITY)?),
@@ -122,7 +138,10 @@ impl WindowSolver {
         let lo = ((a - self.margin - self.range.0) / g).floor() as i64;
         let hi = ((b_end + self.margin - self.range.0) / g).ceil() as i64;
         let mid = self.balanced_cell(lo, hi);
-        let pair = [self.window((lo, mid))?, self.window((mid, hi))?];
+        let pair = [
+            self.window((lo, mid, Margins::Above))?,
+            self.window((mid, hi, Margins::Below))?,
+        ];
         let [w0, w1] = &mut self.work;
         let out = Outputs::new(out, self.s.len());
         two_way::both(
@@ -142,7 +161,7 @@ impl WindowSolver {
     }
 
     /// The window answering for grid cells `key`, factored on first use.
-    fn window(&mut self, key: (i64, i64)) -> Result<Arc<Window>, ViaductError> {
+    fn window(&mut self, key: (i64, i64, Margins)) -> Result<Arc<Window>, ViaductError> {
         if let Some(i) = self.recent.iter().position(|w| w.key == key) {
             let w = self.recent.remove(i);
             self.recent.insert(0, w.clone());
@@ -162,16 +181,22 @@ impl WindowSolver {
     }
 }
 
-/// Factor K_eff on `[a − margin, b + margin]`, answering for `[a, b)`.
+/// Factor K_eff on `[a − margin, b + margin]` (the margin only on the sides `key.2`
+/// names), answering for `[a, b)`.
 fn build(
     keff: &SymCsc,
     s: &[f64],
     (a, b): (f64, f64),
     margin: f64,
-    key: (i64, i64),
+    key: (i64, i64, Margins),
 ) -> Result<Window, ViaductError> {
+    let (below, above) = match key.2 {
+        Margins::Both => (margin, margin),
+        Margins::Above => (0.0, margin),
+        Margins::Below => (margin, 0.0),
+    };
     let dofs: Vec<usize> = (0..s.len())
-        .filter(|&i| s[i] >= a - margin && s[i] <= b + margin)
+        .filter(|&i| s[i] >= a - below && s[i] <= b + above)
         .collect();
     let mut local = vec![u32::MAX; s.len()];
     for (k, &i) in dofs.iter().enumerate() {
