@@ -33,6 +33,12 @@ struct State {
 }
 
 impl State {
+    /// (u, v, a) as slices of one length.
+    fn slices(&self) -> [&[f64]; 3] {
+        let n = self.u.len();
+        [&self.u, &self.v[..n], &self.a[..n]]
+    }
+
     fn zero(n: usize) -> Self {
         Self {
             u: vec![0.0; n],
@@ -194,9 +200,13 @@ impl DirectNewmark {
             b.extend_from_slice(&self.history);
         }
         self.poles.add_loads(|p| [loads[p].fy, loads[p].fz], &mut b);
-        let (nm, c, t) = (&self.nm, &self.committed, &mut self.trial);
-        let state = |i: usize, u1: f64| {
-            let (v1, a1) = nm.update(c.u[i], c.v[i], c.a[i], u1);
+        let (nm, c, t) = (self.nm, &self.committed, &mut self.trial);
+        let [cu, cv, ca] = c.slices();
+        // By value and on slices of one length: the per-DOF update keeps the step's
+        // coefficients in registers (through a reference they would be reloaded after
+        // every store of the solve's outputs) and checks one bound, not three.
+        let state = move |i: usize, u1: f64| {
+            let (v1, a1) = nm.update(cu[i], cv[i], ca[i], u1);
             [u1, v1, a1]
         };
         match &mut self.windows {
@@ -246,10 +256,13 @@ impl DirectNewmark {
             return Ok(()); // no pole on the viaduct: the first trial stands
         }
         let w = self.windows.as_mut().expect("checked by the caller");
-        let (nm, c, t, u1) = (&self.nm, &self.committed, &mut self.trial, &solved.u);
-        let state = |i: usize, du: f64| {
+        let (nm, c, t) = (self.nm, &self.committed, &mut self.trial);
+        let [cu, cv, ca] = c.slices();
+        let u1 = &solved.u[..cu.len()];
+        // As in `first_trial`.
+        let state = move |i: usize, du: f64| {
             let u = u1[i] + du;
-            let (v, acc) = nm.update(c.u[i], c.v[i], c.a[i], u);
+            let (v, acc) = nm.update(cu[i], cv[i], ca[i], u);
             [u, v, acc]
         };
         w.solve_local((a, b), df, [&mut t.u, &mut t.v, &mut t.a], state)
