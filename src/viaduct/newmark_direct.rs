@@ -373,12 +373,10 @@ impl Stepper for DirectNewmark {
 impl DirectNewmark {
     /// Rail motion at pole `p` (its cached weights) in the state `now`.
     fn pole_state(&self, p: usize, now: &State) -> RailState {
-        if !self.poles.located(p) {
+        let Some(([mut disp, vel], d0)) = self.poles.read(p, &now.u, &now.v) else {
             return RailState::default();
-        }
-        let [mut disp, vel] = self.poles.values(p, &now.u, &now.v);
+        };
         if self.static_u.is_some() {
-            let d0 = self.poles.static_disp(p);
             disp[0] += d0[0];
             disp[1] += d0[1];
         }

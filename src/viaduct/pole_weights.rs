@@ -98,13 +98,6 @@ impl PoleWeights {
         b > a
     }
 
-    /// Self-weight rail displacement at pole `p` ([0, 0] without self-weight).
-    #[inline]
-    pub fn static_disp(&self, p: usize) -> [f64; 2] {
-        let (h, q) = self.half(self.places.first(p));
-        h.static_disp[q]
-    }
-
     pub fn len(&self) -> usize {
         self.halves[0].ranges.len() + self.halves[1].ranges.len()
     }
@@ -136,19 +129,34 @@ impl PoleWeights {
         self.places.read(own, out);
     }
 
-    /// Rail (y, z) of pole `p` for two vectors (displacement and velocity) in one pass.
+    /// Pole `p`'s rail (y, z) for the displacement `u` and velocity `v` and its
+    /// self-weight displacement, found with one lookup (`None` off the spans): the
+    /// coupled step reads every pole this way once or twice per iteration.
     #[inline]
-    pub fn values(&self, p: usize, u: &[f64], v: &[f64]) -> [[f64; 2]; 2] {
-        let mut out = [[0.0; 2]; 2];
-        for w in self.of(p) {
-            let (a, b) = (u[w.dof], v[w.dof]);
-            out[0][0] += w.wy * a;
-            out[0][1] += w.wz * a;
-            out[1][0] += w.wy * b;
-            out[1][1] += w.wz * b;
-        }
-        out
+    pub fn read(&self, p: usize, u: &[f64], v: &[f64]) -> Option<([[f64; 2]; 2], [f64; 2])> {
+        let (h, q) = self.half(self.places.first(p));
+        let (a, b) = h.ranges[q];
+        (b > a).then(|| {
+            let weights = &h.weights[a as usize..b as usize];
+            (sum_two(weights, u, v), h.static_disp[q])
+        })
     }
+}
+
+/// Σ (w_y, w_z) x[dof] for x = u and x = v.
+#[inline(always)]
+fn sum_two(weights: &[Weight], u: &[f64], v: &[f64]) -> [[f64; 2]; 2] {
+    // One length for both: one bound checked per weight, not two.
+    let v = &v[..u.len()];
+    let mut out = [[0.0; 2]; 2];
+    for w in weights {
+        let (a, b) = (u[w.dof], v[w.dof]);
+        out[0][0] += w.wy * a;
+        out[0][1] += w.wz * a;
+        out[1][0] += w.wy * b;
+        out[1][1] += w.wz * b;
+    }
+    out
 }
 
 impl Half {
