@@ -370,15 +370,28 @@ impl Blocks {
     // [`Self::forward_node_small`] and [`Self::backward_node_small`] (whose sums start at
     // −0.0, which leaves the first term unchanged): the same values bit for bit.
 
+    /// The node's values, its rows below and x, as raw pointers.
+    ///
+    /// # Safety
+    /// `nd` is a node of `self`, which passed [`Self::check`].
+    #[inline(always)]
+    unsafe fn raw(&self, nd: &Node, x: &mut [f64]) -> (*const f64, *const u32, *mut f64) {
+        unsafe {
+            (
+                self.vals.as_ptr().add(nd.val_start),
+                self.rows.as_ptr().add(nd.row_start),
+                x.as_mut_ptr(),
+            )
+        }
+    }
+
     /// # Safety
     /// `nd` is a node of `self`, which passed [`Self::check`], and `x.len()` is the
     /// factor's size.
     #[inline(always)]
     unsafe fn forward_1(&self, nd: &Node, x: &mut [f64]) {
         unsafe {
-            let v = self.vals.as_ptr().add(nd.val_start);
-            let rows = self.rows.as_ptr().add(nd.row_start);
-            let xp = x.as_mut_ptr();
+            let (v, rows, xp) = self.raw(nd, x);
             let y = *v * *xp.add(nd.col);
             *xp.add(nd.col) = y;
             for i in 0..nd.r {
@@ -392,9 +405,7 @@ impl Blocks {
     #[inline(always)]
     unsafe fn forward_2(&self, nd: &Node, x: &mut [f64]) {
         unsafe {
-            let v = self.vals.as_ptr().add(nd.val_start);
-            let rows = self.rows.as_ptr().add(nd.row_start);
-            let xp = x.as_mut_ptr();
+            let (v, rows, xp) = self.raw(nd, x);
             let (b0, b1) = (*xp.add(nd.col), *xp.add(nd.col + 1));
             // The inverse triangle column-major: [t00, t10, 0, t11].
             let y1 = *v.add(1) * b0 + *v.add(3) * b1;
@@ -414,9 +425,7 @@ impl Blocks {
     #[inline(always)]
     unsafe fn backward_1(&self, nd: &Node, x: &mut [f64]) {
         unsafe {
-            let v = self.vals.as_ptr().add(nd.val_start);
-            let rows = self.rows.as_ptr().add(nd.row_start);
-            let xp = x.as_mut_ptr();
+            let (v, rows, xp) = self.raw(nd, x);
             let mut a = *xp.add(nd.col);
             for i in 0..nd.r {
                 a -= *v.add(1 + i) * *xp.add(*rows.add(i) as usize);
@@ -430,9 +439,7 @@ impl Blocks {
     #[inline(always)]
     unsafe fn backward_2(&self, nd: &Node, x: &mut [f64]) {
         unsafe {
-            let v = self.vals.as_ptr().add(nd.val_start);
-            let rows = self.rows.as_ptr().add(nd.row_start);
-            let xp = x.as_mut_ptr();
+            let (v, rows, xp) = self.raw(nd, x);
             let (mut a0, mut a1) = (*xp.add(nd.col), *xp.add(nd.col + 1));
             let l = v.add(4);
             for i in 0..nd.r {
