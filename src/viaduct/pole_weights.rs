@@ -82,14 +82,6 @@ impl PoleWeights {
         }
     }
 
-    /// The weights of pole `p` (empty off the spans).
-    #[inline]
-    pub fn of(&self, p: usize) -> &[Weight] {
-        let (h, q) = self.half(self.places.first(p));
-        let (a, b) = h.ranges[q];
-        &h.weights[a as usize..b as usize]
-    }
-
     /// Whether pole `p` is on the modelled spans.
     #[inline]
     pub fn located(&self, p: usize) -> bool {
@@ -102,22 +94,24 @@ impl PoleWeights {
         self.halves[0].ranges.len() + self.halves[1].ranges.len()
     }
 
-    /// Add the consistent loads (fy, fz) of pole `p` into `f`.
-    #[inline]
-    pub fn add_load(&self, p: usize, fy: f64, fz: f64, f: &mut [f64]) {
-        for w in self.of(p) {
-            f[w.dof] += w.wy * fy + w.wz * fz;
-        }
-    }
-
     /// Add the consistent loads of every pole, `load(p)` = (fy, fz) of pole p, into `f`:
     /// the loads at a shared place are summed first and spread once.
     pub fn add_loads(&mut self, load: impl Fn(usize) -> [f64; 2], f: &mut [f64]) {
         let mut sums = std::mem::take(&mut self.sums);
         self.places.sum_loads(load, &mut sums);
-        for (p, &[fy, fz]) in sums.iter().enumerate() {
-            if self.places.first(p) == p {
-                self.add_load(p, fy, fz, f);
+        // Pole by pole in order, each half's lists read directly (the same sums in the
+        // same order as `add_load` per pole, without its lookups).
+        let firsts = self.places.firsts();
+        let mut p = 0;
+        for h in &self.halves {
+            for &(a, b) in &h.ranges {
+                if firsts[p] as usize == p {
+                    let [fy, fz] = sums[p];
+                    for w in &h.weights[a as usize..b as usize] {
+                        f[w.dof] += w.wy * fy + w.wz * fz;
+                    }
+                }
+                p += 1;
             }
         }
         self.sums = sums;
