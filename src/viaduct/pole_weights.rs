@@ -99,8 +99,8 @@ impl PoleWeights {
     pub fn add_loads(&mut self, load: impl Fn(usize) -> [f64; 2], f: &mut [f64]) {
         let mut sums = std::mem::take(&mut self.sums);
         self.places.sum_loads(load, &mut sums);
-        // Pole by pole in order, each half's lists read directly (the same sums in the
-        // same order as `add_load` per pole, without its lookups).
+        // Pole by pole in order, each half's lists read directly: the first pole at a
+        // place spreads its place's sum, the others have empty lists of their own.
         let firsts = self.places.firsts();
         let mut p = 0;
         for h in &self.halves {

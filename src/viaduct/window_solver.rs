@@ -47,9 +47,11 @@ struct Window {
 /// The sides of a window that carry the margin beyond the stretch it answers for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Margins {
+    /// Both sides: a half of the full solve.
     Both,
-    /// Only above (the lower window of a correction pair) or only below (the upper one).
+    /// Only above: the lower window of a correction pair.
     Above,
+    /// Only below: the upper window of a correction pair.
     Below,
 }
 
