@@ -174,3 +174,32 @@ fn bad_input_is_an_error_with_a_location_and_changes_nothing() {
         assert!(r.is_err(), "'{bad}' should fail");
     }
 }
+
+/// `method=modal` on a viaduct with thousands of modes below its cut-off is refused at
+/// once, from a Sturm count (the mode solve itself would run for hours), with the count
+/// and the way out; the same viaduct with a cut-off of few modes runs.
+#[test]
+fn a_modal_run_beyond_its_mode_budget_is_refused_before_the_solve() {
+    let mut s = Session::new();
+    let text = "preset sml-transition\nset V method=modal\nrun for 3e-4 s\n";
+    let e = s
+        .run_script(text, "test.gw", &mut |_| {})
+        .expect_err("3956 modes below 1000 Hz on 17 SML spans");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("method=modal would need") && msg.contains("method=direct"),
+        "{msg}"
+    );
+    // The number quoted is the Sturm count: 17 spans hold far more than the budget.
+    let n: usize = msg
+        .split("would need ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|w| w.parse().ok())
+        .expect("a mode count in the message");
+    assert!(n > 1500, "{msg}");
+    let mut s = Session::new();
+    let small = "preset sml\nset V method=modal cutoff=30 Hz\nrun for 4e-4 s\n";
+    let r = s.run_script(small, "t.gw", &mut |_| {});
+    assert!(r.is_ok(), "{r:?}");
+}

@@ -293,6 +293,7 @@ pub fn stepper(
         Some("substructure") => substructured(o, v, step)?,
         _ => {
             let cutoff = o.f64("cutoff").unwrap_or(1000.0);
+            modal_budget(o, &v, cutoff)?;
             let opts = ModalOptions {
                 step,
                 cutoff: ModeTarget::Below(cutoff),
@@ -301,6 +302,32 @@ pub fn stepper(
             Box::new(ModalStepper::new(v, opts).map_err(|e| err(o, e))?)
         }
     })
+}
+
+/// Most global modes `method=modal` solves for. Its basis is n × modes values and the
+/// block Krylov solve grows faster than the count: 5 SML spans with their 1180 modes below
+/// 1000 Hz took 2.5 min and 1 GB, 17 spans have 3956 there (hours). Its step projects
+/// every pole load on every mode, so past a few hundred modes a direct step is cheaper.
+const MODAL_MODES_MAX: usize = 1500;
+
+/// Refuse a modal run whose mode count (a Sturm count, a few milliseconds) is beyond
+/// [`MODAL_MODES_MAX`], before the long solve starts.
+fn modal_budget(o: &Object, v: &Viaduct, cutoff: f64) -> Result<(), CommandError> {
+    let lambda = (2.0 * std::f64::consts::PI * cutoff).powi(2);
+    let n = crate::viaduct::sturm::eigenvalues_below(&v.k, &v.m, lambda).map_err(|e| err(o, e))?;
+    if n <= MODAL_MODES_MAX {
+        return Ok(());
+    }
+    Err(CommandError::new(format!(
+        "viaduct {}: method=modal would need {n} global modes below cutoff={cutoff} Hz \
+         (at most {MODAL_MODES_MAX}): the solve grows faster than the count (5 SML spans, \
+         1180 modes: 2.5 min and 1 GB), and each step would cost more than a direct one",
+        o.name
+    ))
+    .hint(format!(
+        "set {} method=direct (the default for beam girders), or a lower cutoff=",
+        o.name
+    )))
 }
 
 /// The span-wise substructured stepper (reductions cached process-wide).
