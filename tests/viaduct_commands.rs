@@ -176,15 +176,23 @@ fn bad_input_is_an_error_with_a_location_and_changes_nothing() {
 }
 
 /// `method=modal` on a viaduct with thousands of modes below its cut-off is refused at
-/// once, from a Sturm count (the mode solve itself would run for hours), with the count
-/// and the way out; the same viaduct with a cut-off of few modes runs.
+/// once, by `check` and by `run`, from a Sturm count (the mode solve itself would run for
+/// hours), with the count and the way out; a viaduct with few modes below its cut-off
+/// runs.
 #[test]
 fn a_modal_run_beyond_its_mode_budget_is_refused_before_the_solve() {
-    let mut s = Session::new();
     let text = "preset sml-transition\nset V method=modal\nrun for 3e-4 s\n";
+    // `check` (a dry run) refuses it as `run` does: the count needs only the viaduct.
+    let mut s = Session::new();
+    s.dry_run = true;
     let e = s
         .run_script(text, "test.gw", &mut |_| {})
-        .expect_err("3956 modes below 1000 Hz on 17 SML spans");
+        .expect_err("check: thousands of modes below 1000 Hz on 17 SML spans");
+    assert!(e.to_string().contains("method=modal would need"), "{e}");
+    let mut s = Session::new();
+    let e = s
+        .run_script(text, "test.gw", &mut |_| {})
+        .expect_err("thousands of modes below 1000 Hz on 17 SML spans");
     let msg = e.to_string();
     assert!(
         msg.contains("method=modal would need") && msg.contains("method=direct"),

@@ -277,18 +277,7 @@ pub fn stepper(
         return Ok(Box::new(cd));
     };
     step.scheme = newmark;
-    // The global modal stepper stalls on shell models (thousands of closely spaced local
-    // deck modes below the cut-off): shell girders step substructured (default) or directly.
-    let shell = o.word("girder").as_deref() == Some("shell");
-    // `method` left at its default means: substructure for a shell girder, direct otherwise.
-    let method = match o.provenance("method") {
-        Provenance::Default if shell => Some("substructure".to_string()),
-        _ => o.word("method"),
-    };
-    if shell && method.as_deref() == Some("modal") {
-        return Err(err(o, "girder=shell cannot use method=modal (the global mode solve stalls on the many local deck modes): use method=substructure (default) or method=direct"));
-    }
-    Ok(match method.as_deref() {
+    Ok(match method(o)?.as_deref() {
         Some("direct") => Box::new(DirectNewmark::new(v, step).map_err(|e| err(o, e))?),
         Some("substructure") => substructured(o, v, step)?,
         _ => {
@@ -302,6 +291,38 @@ pub fn stepper(
             Box::new(ModalStepper::new(v, opts).map_err(|e| err(o, e))?)
         }
     })
+}
+
+/// The implicit stepper the object asks for: `direct`, `modal` or `substructure`.
+fn method(o: &Object) -> Result<Option<String>, CommandError> {
+    // The global modal stepper stalls on shell models (thousands of closely spaced local
+    // deck modes below the cut-off): shell girders step substructured (default) or directly.
+    let shell = o.word("girder").as_deref() == Some("shell");
+    // `method` left at its default means: substructure for a shell girder, direct otherwise.
+    let method = match o.provenance("method") {
+        Provenance::Default if shell => Some("substructure".to_string()),
+        _ => o.word("method"),
+    };
+    if shell && method.as_deref() == Some("modal") {
+        return Err(err(o, "girder=shell cannot use method=modal (the global mode solve stalls on the many local deck modes): use method=substructure (default) or method=direct"));
+    }
+    Ok(method)
+}
+
+/// What `check` can tell of the stepper without building it: the method's refusals
+/// (a shell girder with `method=modal`, a modal run beyond its mode budget).
+pub fn check_stepper(
+    o: &Object,
+    v: &Viaduct,
+    scheme: crate::sim::Scheme,
+) -> Result<(), CommandError> {
+    if !matches!(scheme, crate::sim::Scheme::Implicit(_)) {
+        return Ok(());
+    }
+    match method(o)?.as_deref() {
+        Some("direct") | Some("substructure") => Ok(()),
+        _ => modal_budget(o, v, o.f64("cutoff").unwrap_or(1000.0)),
+    }
 }
 
 /// Most global modes `method=modal` solves for. Its basis is n × modes values and the

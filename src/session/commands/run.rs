@@ -253,6 +253,9 @@ fn build_run_or_check(
         None => None,
     };
     if check_only {
+        if let (Some(o), Some(vd)) = (viaduct_obj, &viaduct) {
+            build::viaduct::check_stepper(o, vd, scheme)?;
+        }
         let spans = viaduct_obj.map_or(0, |_| spans);
         channel_defs(model, &train, viaduct.as_deref(), spans, cars)?;
         return Ok(None);
