@@ -211,3 +211,21 @@ fn a_modal_run_beyond_its_mode_budget_is_refused_before_the_solve() {
     let r = s.run_script(small, "t.gw", &mut |_| {});
     assert!(r.is_ok(), "{r:?}");
 }
+
+/// A modal run's mode solve (minutes on 5 SML spans) stops on Ctrl-C with a message that
+/// says so, and the session takes the next command.
+#[test]
+fn a_modal_runs_mode_solve_stops_when_cancelled() {
+    let mut s = Session::new();
+    run(&mut s, "preset sml\nset V method=modal");
+    let cancel = s.cancel.clone();
+    let stopper = std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        cancel.cancel();
+    });
+    let r = s.run_script("run for 2e-4 s", "test.gw", &mut |_| {});
+    stopper.join().unwrap();
+    let e = r.expect_err("cancelled during the mode solve");
+    assert!(e.to_string().contains("cancelled"), "{e}");
+    run(&mut s, "set V method=direct\nrun for 2e-4 s");
+}

@@ -5,7 +5,8 @@ use crate::lang::CommandError;
 use crate::model::param::Provenance;
 use crate::model::Object;
 use crate::track::Alignment;
-use crate::viaduct::modal::ModeTarget;
+use crate::viaduct::error::ViaductError;
+use crate::viaduct::modal::{ModeTarget, Poll};
 use crate::viaduct::modal_stepper::{ModalOptions, ModalStepper};
 use crate::viaduct::newmark_direct::DirectNewmark;
 use crate::viaduct::shell::BoxSection;
@@ -268,6 +269,7 @@ pub fn stepper(
     v: Arc<Viaduct>,
     dt: f64,
     scheme: crate::sim::Scheme,
+    poll: Poll<'_>,
 ) -> Result<Box<dyn Stepper>, CommandError> {
     let mut step = StepOptions::new(dt);
     step.windows = o.word("windows").as_deref() != Some("off");
@@ -288,7 +290,16 @@ pub fn stepper(
                 cutoff: ModeTarget::Below(cutoff),
                 static_correction: true,
             };
-            Box::new(ModalStepper::new(v, opts).map_err(|e| err(o, e))?)
+            // The mode solve can take minutes: it reports its basis size to `poll` and
+            // stops when `poll` says so (Ctrl-C).
+            let modes = v.modes_with(opts.cutoff, poll).map_err(|e| match e {
+                ViaductError::Cancelled => CommandError::new(format!(
+                    "the mode solve of viaduct {} was cancelled",
+                    o.name
+                )),
+                e => err(o, e),
+            })?;
+            Box::new(ModalStepper::with_modes(v, modes, opts).map_err(|e| err(o, e))?)
         }
     })
 }

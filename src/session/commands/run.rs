@@ -14,6 +14,7 @@ use crate::session::channel_names::{resolve, PathSeg};
 use crate::sim::{ChannelDef, Coupling, SimError, SimOptions, Simulation};
 use crate::track::{FrameOrigin, IrregularityField, Route, RouteSpec};
 use crate::units::Dim;
+use crate::viaduct::modal::Poll;
 
 pub static SPECS: &[CommandSpec] = &[
     CommandSpec {
@@ -139,21 +140,24 @@ const SETTLE_TOL: f64 = 1e-4;
 /// Fewer samples than this make a run's statistics meaningless: warned about.
 const MIN_SAMPLES: usize = 50;
 
-/// Check everything a run needs (train, route, viaduct geometry, irregularity, channels)
-/// without the expensive part, the viaduct's time stepper: what `check` does for `run`.
+/// Check everything a run needs (train, route, viaduct geometry, irregularity, channels,
+/// the stepper's refusals) without the expensive part, the viaduct's time stepper: what
+/// `check` does for `run`.
 fn check_run(model: &Model) -> Result<(), CommandError> {
-    build_run_or_check(model, false, true).map(drop)
+    build_run_or_check(model, false, true, &mut |_, _| true).map(drop)
 }
 
-/// Build a fresh simulation from the model.
-fn build_run(model: &Model, settle: bool) -> Result<ActiveRun, CommandError> {
-    build_run_or_check(model, settle, false)?.ok_or_else(|| CommandError::new("no run built"))
+/// Build a fresh simulation from the model; a modal stepper's mode solve reports to
+/// `poll` (basis size, model size) and stops when it returns false.
+fn build_run(model: &Model, settle: bool, poll: Poll<'_>) -> Result<ActiveRun, CommandError> {
+    build_run_or_check(model, settle, false, poll)?.ok_or_else(|| CommandError::new("no run built"))
 }
 
 fn build_run_or_check(
     model: &Model,
     settle: bool,
     check_only: bool,
+    poll: Poll<'_>,
 ) -> Result<Option<ActiveRun>, CommandError> {
     let t_obj = need(model, Kind::Train)?;
     let solver = model.get(crate::model::SOLVER);
@@ -261,7 +265,7 @@ fn build_run_or_check(
         return Ok(None);
     }
     let stepper = match (viaduct_obj, &viaduct) {
-        (Some(o), Some(vd)) => Some(build::viaduct::stepper(o, vd.clone(), dt, scheme)?),
+        (Some(o), Some(vd)) => Some(build::viaduct::stepper(o, vd.clone(), dt, scheme, poll)?),
         _ => None,
     };
     let irregularity = match model.active(Kind::Irregularity) {
@@ -316,7 +320,23 @@ fn ensure_run(s: &mut Session, fresh: bool, out: &mut Vec<OutLine>) -> Result<()
                 "the model changed: starting a new run".into(),
             ));
         }
-        let run = build_run(&s.state.model, true)?;
+        // Only a modal stepper's mode solve polls: its progress is the basis size.
+        let cancel = s.cancel.clone();
+        let progress = &mut s.progress;
+        let mut started = false;
+        let mut poll = |dim: usize, n: usize| {
+            if !started {
+                progress.start("modes of the viaduct", n as f64);
+                started = true;
+            }
+            progress.update(dim as f64);
+            !cancel.is_cancelled()
+        };
+        let run = build_run(&s.state.model, true, &mut poll);
+        if started {
+            s.progress.finish();
+        }
+        let run = run?;
         let every = run.sim.opts.record_every.max(1) as f64 * run.sim.opts.dt;
         let samples = (run.t_end / every).floor() as usize + 1;
         if samples < MIN_SAMPLES {
