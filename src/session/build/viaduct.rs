@@ -338,8 +338,8 @@ pub fn check_stepper(
 
 /// Most global modes `method=modal` solves for. Its basis is n × modes values and the
 /// block Krylov solve grows faster than the count: 5 SML spans with their 1180 modes below
-/// 1000 Hz took 2.5 min and 1 GB, 17 spans have 3956 there (hours). Its step projects
-/// every pole load on every mode, so past a few hundred modes a direct step is cheaper.
+/// 1000 Hz took 2.5 min and 1 GB (17 spans have 3956 there; not run to the end). Its step
+/// projects every pole load on every mode: at 1180 modes 12 ms, 40× a direct step.
 const MODAL_MODES_MAX: usize = 1500;
 
 /// Refuse a modal run whose mode count (a Sturm count, a few milliseconds) is beyond
