@@ -283,7 +283,7 @@ pub fn stepper(
         Some("direct") => Box::new(DirectNewmark::new(v, step).map_err(|e| err(o, e))?),
         Some("substructure") => substructured(o, v, step)?,
         _ => {
-            let cutoff = o.f64("cutoff").unwrap_or(1000.0);
+            let cutoff = modal_cutoff(o);
             modal_budget(o, &v, cutoff)?;
             let opts = ModalOptions {
                 step,
@@ -332,8 +332,13 @@ pub fn check_stepper(
     }
     match method(o)?.as_deref() {
         Some("direct") | Some("substructure") => Ok(()),
-        _ => modal_budget(o, v, o.f64("cutoff").unwrap_or(1000.0)),
+        _ => modal_budget(o, v, modal_cutoff(o)),
     }
+}
+
+/// The global modes' cut-off of `method=modal`, Hz (`cutoff=`, default 1000 Hz).
+fn modal_cutoff(o: &Object) -> f64 {
+    o.f64("cutoff").unwrap_or(1000.0)
 }
 
 /// Most global modes `method=modal` solves for. Its basis is n × modes values and the
